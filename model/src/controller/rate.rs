@@ -1,0 +1,68 @@
+//! Pedal-rate estimation from the sampled pedal positions.
+//!
+//! A moving-window difference, rate = (p_k − p_{k−N}) / (N·T): a held pedal reads exactly
+//! zero after N samples (an exponential filter would only approach zero), and the window
+//! averages out the staircase of a pedal signal sampled faster than it changes.
+
+use serde::{Deserialize, Serialize};
+
+/// Longest window, in samples (bounds `controller.rate_filter / controller.period`).
+pub const MAX_WINDOW: usize = 64;
+
+/// Window-difference rate estimator for one pedal.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RateEstimator {
+    /// Window length N in samples (1 ..= MAX_WINDOW).
+    window: usize,
+    /// Ring buffer of the last N positions; `head` is the oldest.
+    history: Vec<f64>,
+    head: usize,
+    /// Sample period T (s).
+    period: f64,
+}
+
+impl RateEstimator {
+    /// `window_time` (s) is rounded to a whole number of samples, at least one.
+    pub fn new(window_time: f64, period: f64, initial: f64) -> RateEstimator {
+        let n = ((window_time / period).round() as usize).clamp(1, MAX_WINDOW);
+        RateEstimator {
+            window: n,
+            history: vec![initial; n],
+            head: 0,
+            period,
+        }
+    }
+
+    /// Takes the position at this sample, returns the rate (1/s).
+    pub fn sample(&mut self, position: f64) -> f64 {
+        let oldest = self.history[self.head];
+        self.history[self.head] = position;
+        self.head = (self.head + 1) % self.window;
+        // Held pedal: position == oldest exactly, so the rate is exactly 0.
+        (position - oldest) / (self.window as f64 * self.period)
+    }
+
+    pub fn window(&self) -> usize {
+        self.window
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn held_pedal_reads_exactly_zero_and_a_ramp_reads_its_slope() {
+        let mut r = RateEstimator::new(0.05, 0.01, 0.0);
+        assert_eq!(r.window(), 5);
+        let mut last = 0.0;
+        for k in 1..=20 {
+            last = r.sample(0.5 * k as f64 * 0.01); // 0.5 /s ramp
+        }
+        assert!((last - 0.5).abs() < 1e-12, "{last}");
+        for _ in 0..5 {
+            r.sample(0.1);
+        }
+        assert_eq!(r.sample(0.1), 0.0);
+    }
+}

@@ -1,0 +1,313 @@
+//! The whole model: plant + controller on one clock (MODEL.md §5).
+//!
+//! Time is sliced on two global grids anchored at the start time: the solver grid
+//! t0 + n·`solver.step` and the controller grid t0 + k·`controller.period`. Whatever the
+//! communication points, the plant is advanced between consecutive points of the union of
+//! both grids (and the communication points themselves), so communication points that lie on
+//! the solver grid leave the trajectory bit for bit unchanged.
+
+use crate::controller::{
+    Controller, ControllerError, ControllerEvent, ControllerParams, DrivingCondition, Inputs,
+};
+use crate::plant::{Gear, Plant, PlantError, PlantParams};
+use fuzzy::{Engine, RuleBase};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Every model parameter.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Parameters {
+    pub plant: PlantParams,
+    pub controller: ControllerParams,
+}
+
+/// Why the model cannot be built or cannot go on.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelError {
+    Plant(PlantError),
+    Controller(ControllerError),
+    /// The integration produced a non-finite value (a parameter set far outside its design).
+    NotFinite { variable: &'static str, time: f64 },
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelError::Plant(e) => e.fmt(f),
+            ModelError::Controller(e) => e.fmt(f),
+            ModelError::NotFinite { variable, time } => write!(
+                f,
+                "{variable} became non-finite at t = {time} s (the parameter set makes the dynamics unstable for solver.step)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+impl From<PlantError> for ModelError {
+    fn from(e: PlantError) -> Self {
+        ModelError::Plant(e)
+    }
+}
+
+impl From<ControllerError> for ModelError {
+    fn from(e: ControllerError) -> Self {
+        ModelError::Controller(e)
+    }
+}
+
+/// The model's outputs at the current instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outputs {
+    pub engine_speed: f64,
+    pub motor_speed: f64,
+    pub wheel_speed: f64,
+    pub wheel_angle: f64,
+    pub engine_voltage: f64,
+    pub motor_voltage: f64,
+    pub engine_current: f64,
+    pub motor_current: f64,
+    pub engine_torque: f64,
+    pub motor_torque: f64,
+    pub wheel_torque: f64,
+    pub battery_power: f64,
+    pub battery_energy: f64,
+    pub engine_power: f64,
+    pub engine_energy: f64,
+    pub driving_condition: DrivingCondition,
+    pub speed_target: f64,
+    pub stored_energy: f64,
+    pub loss_energy: f64,
+    pub load_energy: f64,
+    pub wheel_stuck: bool,
+    pub clutch_locked: bool,
+    pub engine_enabled: bool,
+    pub motor_enabled: bool,
+    pub reverse_engaged: bool,
+    pub engine_speed_ref: f64,
+    pub motor_speed_ref: f64,
+    pub flc_accelerator: f64,
+    pub flc_accelerator_rate: f64,
+    pub flc_brake: f64,
+    pub flc_brake_rate: f64,
+    pub flc_acceleration: f64,
+    pub flc_deceleration: f64,
+}
+
+/// Serialized form of a [`System`]: the FLC is stored as its rule base plus its memory.
+#[derive(Clone, Serialize, Deserialize)]
+struct SystemData {
+    rule_base: RuleBase,
+    held_outputs: Vec<f64>,
+    plant: Plant,
+    controller: Controller,
+    start_time: f64,
+    time: f64,
+    next_grid: u64,
+    next_sample: u64,
+}
+
+/// Plant, controller and FLC on the shared clock.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(into = "SystemData", try_from = "SystemData")]
+pub struct System {
+    rule_base: RuleBase,
+    engine: Engine,
+    plant: Plant,
+    controller: Controller,
+    start_time: f64,
+    time: f64,
+    /// Index n of the next solver grid point t0 + n·step.
+    next_grid: u64,
+    /// Index k of the next controller sample t0 + k·period.
+    next_sample: u64,
+}
+
+impl From<System> for SystemData {
+    fn from(s: System) -> SystemData {
+        SystemData {
+            held_outputs: s.engine.held_outputs().to_vec(),
+            rule_base: s.rule_base,
+            plant: s.plant,
+            controller: s.controller,
+            start_time: s.start_time,
+            time: s.time,
+            next_grid: s.next_grid,
+            next_sample: s.next_sample,
+        }
+    }
+}
+
+impl TryFrom<SystemData> for System {
+    type Error = String;
+    fn try_from(d: SystemData) -> Result<System, String> {
+        let mut engine = Engine::new(&d.rule_base).map_err(|e| e.to_string())?;
+        engine
+            .set_held_outputs(&d.held_outputs)
+            .map_err(|e| e.to_string())?;
+        Ok(System {
+            rule_base: d.rule_base,
+            engine,
+            plant: d.plant,
+            controller: d.controller,
+            start_time: d.start_time,
+            time: d.time,
+            next_grid: d.next_grid,
+            next_sample: d.next_sample,
+        })
+    }
+}
+
+impl System {
+    /// Validates everything and starts at rest at `start_time`.
+    pub fn new(params: &Parameters, rule_base: &RuleBase, start_time: f64) -> Result<System, ModelError> {
+        let plant = Plant::new(&params.plant)?;
+        let engine = Engine::new(rule_base).map_err(|e| {
+            ModelError::Controller(ControllerError::RuleBase {
+                missing: e.to_string(),
+            })
+        })?;
+        let controller = Controller::new(
+            &params.controller,
+            plant.gear(),
+            &engine,
+            params.plant.motor.v_max,
+            params.plant.motor.k,
+        )?;
+        Ok(System {
+            rule_base: rule_base.clone(),
+            engine,
+            plant,
+            controller,
+            start_time,
+            time: start_time,
+            next_grid: 1,
+            next_sample: 0,
+        })
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn gear(&self) -> Gear {
+        self.plant.gear()
+    }
+
+    pub fn plant(&self) -> &Plant {
+        &self.plant
+    }
+
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+
+    fn grid_time(&self, n: u64) -> f64 {
+        self.start_time + n as f64 * self.plant.params().solver_step
+    }
+
+    fn sample_time(&self, k: u64) -> f64 {
+        self.start_time + k as f64 * self.controller.params().period
+    }
+
+    /// Integrates to `t_end` with `inputs` held; controller events go to `events`.
+    pub fn advance_to(
+        &mut self,
+        t_end: f64,
+        inputs: &Inputs,
+        events: &mut dyn FnMut(ControllerEvent),
+    ) -> Result<(), ModelError> {
+        let h = self.plant.params().solver_step;
+        // Rounding-level time differences: relative to the step, and to t for long runs.
+        let eps = 1e-9 * h + 8.0 * f64::EPSILON * t_end.abs();
+        loop {
+            if self.sample_time(self.next_sample) <= self.time + eps {
+                let now = self.plant.outputs(self.controller.command());
+                self.controller
+                    .sample(inputs, &now, &mut self.engine, events);
+                self.next_sample += 1;
+                continue;
+            }
+            if self.time >= t_end - eps {
+                break;
+            }
+            let grid = self.grid_time(self.next_grid);
+            let sample = self.sample_time(self.next_sample);
+            let mut t_next = grid.min(sample).min(t_end);
+            // Snap to the grid point when the master's time is a rounding away from it.
+            let on_grid = (t_next - grid).abs() <= eps;
+            if on_grid {
+                t_next = grid;
+            }
+            let dt = t_next - self.time;
+            if dt > 0.0 {
+                self.plant.advance(self.controller.command(), dt);
+            }
+            self.time = t_next;
+            if on_grid {
+                self.next_grid += 1;
+            }
+        }
+        // Communication points are the master's: report its time, keep the grid indices.
+        self.time = self.time.max(t_end);
+        let o = self.plant.outputs(self.controller.command());
+        for (variable, value) in [
+            ("engine_speed", o.omega2),
+            ("motor_speed", o.omega5),
+            ("engine_current", o.i2),
+            ("motor_current", o.i5),
+            ("loss_energy", o.loss_energy),
+        ] {
+            if !value.is_finite() {
+                return Err(ModelError::NotFinite {
+                    variable,
+                    time: self.time,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    pub fn outputs(&self) -> Outputs {
+        let c = &self.controller;
+        let cmd = c.command();
+        let p = self.plant.outputs(cmd);
+        let flc = c.flc();
+        Outputs {
+            engine_speed: p.omega2,
+            motor_speed: p.omega5,
+            wheel_speed: p.omega_arm,
+            wheel_angle: p.theta_arm,
+            engine_voltage: p.v2,
+            motor_voltage: p.v5,
+            engine_current: p.i2,
+            motor_current: p.i5,
+            engine_torque: p.tau2,
+            motor_torque: p.tau5,
+            wheel_torque: p.wheel_torque,
+            battery_power: p.battery_power,
+            battery_energy: p.battery_energy,
+            engine_power: p.engine_power,
+            engine_energy: p.engine_energy,
+            driving_condition: c.condition(),
+            speed_target: c.target(),
+            stored_energy: p.stored_energy,
+            loss_energy: p.loss_energy,
+            load_energy: p.load_energy,
+            wheel_stuck: p.wheel_stuck,
+            clutch_locked: p.clutch_locked,
+            engine_enabled: cmd.engine_enabled,
+            motor_enabled: cmd.motor_enabled,
+            reverse_engaged: c.reverse_engaged(),
+            engine_speed_ref: cmd.engine_speed_ref,
+            motor_speed_ref: cmd.motor_speed_ref,
+            flc_accelerator: flc.accelerator,
+            flc_accelerator_rate: flc.accelerator_rate,
+            flc_brake: flc.brake,
+            flc_brake_rate: flc.brake_rate,
+            flc_acceleration: flc.acceleration,
+            flc_deceleration: flc.deceleration,
+        }
+    }
+}
