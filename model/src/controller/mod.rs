@@ -9,8 +9,9 @@
 //!    `controller.max_deceleration`;
 //! 3. the wheel-speed target integrates those commands: it rises with the accelerator's
 //!    press rate up to the ceiling `accelerator × vehicle.top_speed` (the pedal sets how far,
-//!    its rate how fast), falls with the brake, coasts down to a lowered ceiling when the
-//!    accelerator is let up, and is held when neither pedal moves (B4), never crossing zero;
+//!    its rate how fast), falls with the brake, coasts down towards the lowered ceiling while
+//!    the accelerator is being let up, and is held whenever neither pedal moves (B4, B5);
+//!    it never crosses zero;
 //! 4. the **mixer** turns the target into the two speed references through the gear.
 
 pub mod mixer;
@@ -54,8 +55,8 @@ impl Default for ControllerParams {
             top_speed: 4.0,
             reverse_top_speed: 1.5,
             period: 0.01,
-            max_acceleration: 1.0,
-            max_deceleration: 1.5,
+            max_acceleration: 3.0,
+            max_deceleration: 3.0,
             rate_filter: 0.05,
             standstill_speed: 0.01,
         }
@@ -426,6 +427,7 @@ impl Controller {
             self.reverse_interlock(inputs, standing, omega_arm, events);
             // The brake always overrides the accelerator.
             let braking = inputs.brake > 0.0;
+            let released = accelerator_rate < 0.0;
             let (accelerator, accelerator_rate) = if braking {
                 (0.0, 0.0)
             } else {
@@ -467,12 +469,15 @@ impl Controller {
             } else {
                 (p.top_speed, mixer.forward_limit(engine_available))
             };
-            let ceiling = (accelerator * top).min(limit);
+            // The accelerator's position sets how far the target may rise (its rate, through
+            // the FLC, how fast); the pedal position itself counts even while braking, so
+            // releasing the brake leaves the target where the brake put it (B5).
+            let ceiling = (inputs.accelerator * top).min(limit);
             let mut s = self.target.abs();
-            let raised = (s + acc * p.max_acceleration * period).min(ceiling.max(s));
-            s = raised;
-            if s > ceiling && acc == 0.0 {
-                // Accelerator let up: coast down to the lowered ceiling.
+            s = (s + acc * p.max_acceleration * period).min(ceiling.max(s));
+            if s > ceiling && released && !braking {
+                // Accelerator being let up: coast down towards the lowered ceiling. Only
+                // while it moves, so a resting pedal never changes the speed (B4, B5).
                 s = (s - COAST_DOWN * p.max_deceleration * period).max(ceiling);
             }
             s = (s - dec * p.max_deceleration * period).max(0.0);
