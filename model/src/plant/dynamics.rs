@@ -1,0 +1,484 @@
+//! State vector, vector field, RK4 and event location.
+
+use super::machine::loop_law;
+use super::{DriveCommand, Plant, PlantOutputs};
+use nalgebra::{Matrix2, SVector, Vector2};
+use serde::{Deserialize, Serialize};
+
+/// Number of continuous states.
+const N: usize = 12;
+/// Continuous state: see the index constants.
+pub(crate) type State = SVector<f64, N>;
+
+const W2: usize = 0; // ω2, engine/sun speed (rad/s)
+const W5: usize = 1; // ω5, motor/ring speed (rad/s)
+const I2: usize = 2; // i2 (A)
+const I5: usize = 3; // i5 (A)
+const TH: usize = 4; // θ_arm (rad)
+const Z2: usize = 5; // engine loop integrator (A)
+const Z5: usize = 6; // motor loop integrator (A)
+const E_ENG: usize = 7; // ∫V2·i2 (J)
+const E_BAT: usize = 8; // ∫V5·i5 (J)
+const E_LOSS: usize = 9; // dissipated (J)
+const E_LOAD: usize = 10; // ∫τ_ext·ω_arm (J)
+const E_THRU: usize = 11; // ∫|V2 i2| + |V5 i5| (J)
+
+/// Event function slots (value ≥ 0: no event; crossing below 0: event).
+const STICK: usize = 0;
+const BREAK: usize = 1;
+const LOCK: usize = 2;
+const UNLOCK: usize = 3;
+
+/// Upper bound on transitions handled inside one step (guards against
+/// pathological ping-pong; never reached in practice).
+const MAX_EVENTS: usize = 8;
+
+/// Discrete modes.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Modes {
+    /// Wheel held by static friction.
+    pub stuck: bool,
+    /// Engine one-way clutch holding ω2 = 0.
+    pub locked: bool,
+    /// Engine drive enabled.
+    pub engine_on: bool,
+    /// Motor drive enabled.
+    pub motor_on: bool,
+    /// While rolling: direction of motion since the last breakaway / zero
+    /// crossing (±1).
+    pub roll_dir: f64,
+    /// While rolling: the wheel has left the stick band since then, so
+    /// re-entering it is a stick event.
+    pub armed: bool,
+}
+
+impl Modes {
+    pub fn initial() -> Modes {
+        Modes {
+            stuck: true,
+            locked: true,
+            engine_on: false,
+            motor_on: false,
+            roll_dir: 1.0,
+            armed: false,
+        }
+    }
+}
+
+/// Vector field value plus the algebraic quantities it used.
+struct Eval {
+    dx: State,
+    v2: f64,
+    v5: f64,
+    /// Torque the carrier delivers to the vehicle (N·m).
+    tau_c: f64,
+    /// Carrier acceleration (rad/s²).
+    a_arm: f64,
+}
+
+fn fired(g0: &[f64; 4], g1: &[f64; 4]) -> bool {
+    g0.iter().zip(g1).any(|(a, b)| *a >= 0.0 && *b < 0.0)
+}
+
+impl Plant {
+    fn sat(&self, omega: f64) -> f64 {
+        super::sat(omega, self.params.friction_band)
+    }
+
+    /// Shaft torques without the carrier: K·i − b·ω − load·sat(ω) (N·m).
+    fn shaft_torques(&self, x: &State) -> (f64, f64) {
+        let (e, m) = (&self.params.engine, &self.params.motor);
+        let q2 = e.k * x[I2] - e.b * x[W2] - e.load * self.sat(x[W2]);
+        let q5 = m.k * x[I5] - m.b * x[W5] - m.load * self.sat(x[W5]);
+        (q2, q5)
+    }
+
+    /// Road load τ_L at carrier speed `w_arm` (N·m).
+    fn road_load(&self, w_arm: f64, cmd: &DriveCommand) -> f64 {
+        let v = &self.params.vehicle;
+        v.rolling_torque * self.sat(w_arm) + v.viscous * w_arm + cmd.load_torque
+    }
+
+    fn mass(&self) -> Matrix2<f64> {
+        let (g, jv) = (&self.gear, self.params.vehicle.j);
+        let c = g.k_sun * g.k_ring * jv;
+        Matrix2::new(
+            self.params.engine.j + g.k_sun * g.k_sun * jv,
+            c,
+            c,
+            self.params.motor.j + g.k_ring * g.k_ring * jv,
+        )
+    }
+
+    /// M⁻¹·q by Cholesky (M is SPD for validated parameters; Cramer's rule
+    /// is only a never-taken fallback that avoids a panic path).
+    fn solve_mass(&self, q: Vector2<f64>) -> Vector2<f64> {
+        let m = self.mass();
+        match m.cholesky() {
+            Some(c) => c.solve(&q),
+            None => {
+                let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+                Vector2::new(
+                    (m[(1, 1)] * q[0] - m[(0, 1)] * q[1]) / det,
+                    (m[(0, 0)] * q[1] - m[(1, 0)] * q[0]) / det,
+                )
+            }
+        }
+    }
+
+    /// Shaft accelerations (rad/s²) and carrier torque τ_c (N·m) in a mode.
+    fn accel(&self, x: &State, stuck: bool, locked: bool, cmd: &DriveCommand) -> (f64, f64, f64) {
+        let (q2, q5) = self.shaft_torques(x);
+        let g = &self.gear;
+        let (j2, j5, jv) = (
+            self.params.engine.j,
+            self.params.motor.j,
+            self.params.vehicle.j,
+        );
+        match (stuck, locked) {
+            // 0 DOF: the ring balances the carrier reaction.
+            (true, true) => (0.0, 0.0, q5 / g.k_ring),
+            // 1 DOF along ω5 = k_idle·ω2; τ_c is the constraint torque.
+            (true, false) => {
+                let tau_c = (g.k_sun * q2 / j2 + g.k_ring * q5 / j5)
+                    / (g.k_sun * g.k_sun / j2 + g.k_ring * g.k_ring / j5);
+                let a2 = (q2 - g.k_sun * tau_c) / j2;
+                (a2, g.k_idle * a2, tau_c)
+            }
+            // 1 DOF: the ring drives the carrier alone.
+            (false, true) => {
+                let tl = self.road_load(g.k_ring * x[W5], cmd);
+                let a5 = (q5 - g.k_ring * tl) / (j5 + g.k_ring * g.k_ring * jv);
+                (0.0, a5, jv * g.k_ring * a5 + tl)
+            }
+            (false, false) => {
+                let tl = self.road_load(g.omega_arm(x[W2], x[W5]), cmd);
+                let a = self.solve_mass(Vector2::new(q2 - g.k_sun * tl, q5 - g.k_ring * tl));
+                (a[0], a[1], jv * (g.k_sun * a[0] + g.k_ring * a[1]) + tl)
+            }
+        }
+    }
+
+    /// Net torque that static friction must hold, were the wheel stuck now
+    /// (N·m, positive = tends to move the wheel forward): τ_c − τ_ext.
+    fn holding_torque(&self, x: &State, locked: bool, cmd: &DriveCommand) -> f64 {
+        self.accel(x, true, locked, cmd).2 - cmd.load_torque
+    }
+
+    /// Engine acceleration if the clutch were free (rad/s²).
+    fn a2_free(&self, x: &State, stuck: bool, cmd: &DriveCommand) -> f64 {
+        self.accel(x, stuck, false, cmd).0
+    }
+
+    fn omega_arm_of(&self, x: &State, stuck: bool) -> f64 {
+        if stuck {
+            0.0
+        } else {
+            self.gear.omega_arm(x[W2], x[W5])
+        }
+    }
+
+    fn eval(&self, x: &State, m: &Modes, cmd: &DriveCommand) -> Eval {
+        let (e, mo) = (&self.params.engine, &self.params.motor);
+        let mut dx = State::zeros();
+        let (w2, w5, i2, i5) = (x[W2], x[W5], x[I2], x[I5]);
+        let mut v2 = 0.0;
+        let mut v5 = 0.0;
+        if m.engine_on {
+            let (v, dz) = loop_law(e, &self.engine_gains, cmd.engine_speed_ref, w2, i2, x[Z2]);
+            v2 = v;
+            dx[Z2] = dz;
+            dx[I2] = (v - e.r * i2 - e.k * w2) / e.l;
+        }
+        if m.motor_on {
+            let (v, dz) = loop_law(mo, &self.motor_gains, cmd.motor_speed_ref, w5, i5, x[Z5]);
+            v5 = v;
+            dx[Z5] = dz;
+            dx[I5] = (v - mo.r * i5 - mo.k * w5) / mo.l;
+        }
+        let (a2, a5, tau_c) = self.accel(x, m.stuck, m.locked, cmd);
+        dx[W2] = a2;
+        dx[W5] = a5;
+        let w_arm = self.omega_arm_of(x, m.stuck);
+        dx[TH] = w_arm;
+        let veh = &self.params.vehicle;
+        let p2 = v2 * i2;
+        let p5 = v5 * i5;
+        dx[E_ENG] = p2;
+        dx[E_BAT] = p5;
+        dx[E_LOSS] = e.r * i2 * i2
+            + mo.r * i5 * i5
+            + e.b * w2 * w2
+            + mo.b * w5 * w5
+            + e.load * self.sat(w2) * w2
+            + mo.load * self.sat(w5) * w5
+            + veh.rolling_torque * self.sat(w_arm) * w_arm
+            + veh.viscous * w_arm * w_arm;
+        dx[E_LOAD] = cmd.load_torque * w_arm;
+        dx[E_THRU] = p2.abs() + p5.abs();
+        let a_arm = if m.stuck {
+            0.0
+        } else {
+            self.gear.omega_arm(a2, a5)
+        };
+        Eval {
+            dx,
+            v2,
+            v5,
+            tau_c,
+            a_arm,
+        }
+    }
+
+    /// One classic RK4 step of length `h` in fixed modes.
+    fn rk4(&self, x: &State, cmd: &DriveCommand, h: f64) -> State {
+        let m = &self.modes;
+        let k1 = self.eval(x, m, cmd).dx;
+        let k2 = self.eval(&(x + k1 * (0.5 * h)), m, cmd).dx;
+        let k3 = self.eval(&(x + k2 * (0.5 * h)), m, cmd).dx;
+        let k4 = self.eval(&(x + k3 * h), m, cmd).dx;
+        x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+    }
+
+    /// Event functions of the active mode (∞ for inactive ones).
+    fn events(&self, x: &State, cmd: &DriveCommand) -> [f64; 4] {
+        let m = &self.modes;
+        let mut g = [f64::INFINITY; 4];
+        if m.stuck {
+            g[BREAK] =
+                self.params.vehicle.static_torque - self.holding_torque(x, m.locked, cmd).abs();
+        } else {
+            let band = if m.armed {
+                self.params.stick_speed
+            } else {
+                0.0
+            };
+            g[STICK] = m.roll_dir * self.gear.omega_arm(x[W2], x[W5]) - band;
+        }
+        if m.locked {
+            g[UNLOCK] = -self.a2_free(x, m.stuck, cmd);
+        } else {
+            g[LOCK] = x[W2];
+        }
+        g
+    }
+
+    fn kinetic(&self, x: &State, stuck: bool) -> f64 {
+        let w_arm = self.omega_arm_of(x, stuck);
+        0.5 * (self.params.engine.j * x[W2] * x[W2]
+            + self.params.motor.j * x[W5] * x[W5]
+            + self.params.vehicle.j * w_arm * w_arm)
+    }
+
+    fn magnetic(&self, x: &State) -> f64 {
+        0.5 * (self.params.engine.l * x[I2] * x[I2] + self.params.motor.l * x[I5] * x[I5])
+    }
+
+    /// Drive switching for `cmd`, then any release the state calls for.
+    pub(crate) fn settle(&mut self, cmd: &DriveCommand) {
+        if self.modes.engine_on != cmd.engine_enabled {
+            if cmd.engine_enabled {
+                self.x[Z2] = self.engine_gains.bumpless_state(self.x[W2], self.x[I2]);
+            } else {
+                // An open drive carries no current: the inductor energy is dissipated.
+                self.x[E_LOSS] += 0.5 * self.params.engine.l * self.x[I2] * self.x[I2];
+                self.x[I2] = 0.0;
+            }
+            self.modes.engine_on = cmd.engine_enabled;
+        }
+        if self.modes.motor_on != cmd.motor_enabled {
+            if cmd.motor_enabled {
+                self.x[Z5] = self.motor_gains.bumpless_state(self.x[W5], self.x[I5]);
+            } else {
+                self.x[E_LOSS] += 0.5 * self.params.motor.l * self.x[I5] * self.x[I5];
+                self.x[I5] = 0.0;
+            }
+            self.modes.motor_on = cmd.motor_enabled;
+        }
+        self.release(cmd);
+    }
+
+    /// Releases (clutch unlock, wheel breakaway) the current state calls for.
+    /// Only releases happen here, so this terminates after ≤ 2 changes.
+    fn release(&mut self, cmd: &DriveCommand) {
+        for _ in 0..3 {
+            let mut changed = false;
+            if self.modes.locked && self.a2_free(&self.x, self.modes.stuck, cmd) > 0.0 {
+                self.modes.locked = false;
+                changed = true;
+            }
+            if self.modes.stuck {
+                let h = self.holding_torque(&self.x, self.modes.locked, cmd);
+                if h.abs() > self.params.vehicle.static_torque {
+                    self.break_away(h);
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+    }
+
+    fn break_away(&mut self, hold: f64) {
+        self.modes.stuck = false;
+        self.modes.roll_dir = if hold < 0.0 { -1.0 } else { 1.0 };
+        self.modes.armed = false;
+    }
+
+    /// Sticks the wheel: inelastic projection onto ω_arm = 0 (minimum kinetic
+    /// energy change in the mass metric), the removed energy booked as loss.
+    fn stick(&mut self) {
+        let ke0 = self.kinetic(&self.x, false);
+        if self.modes.locked {
+            self.x[W5] = 0.0;
+        } else {
+            let g = Vector2::new(self.gear.k_sun, self.gear.k_ring);
+            let v = Vector2::new(self.x[W2], self.x[W5]);
+            let u = self.solve_mass(g);
+            let v = v - u * (g.dot(&v) / g.dot(&u));
+            self.x[W2] = v[0];
+            self.x[W5] = self.gear.k_idle * v[0];
+        }
+        self.modes.stuck = true;
+        self.x[E_LOSS] += ke0 - self.kinetic(&self.x, true);
+    }
+
+    /// Locks the clutch: projection onto ω2 = 0, energy booked as loss.
+    fn lock(&mut self) {
+        let ke0 = self.kinetic(&self.x, self.modes.stuck);
+        if self.modes.stuck {
+            self.x[W5] = 0.0;
+        } else {
+            let u = self.solve_mass(Vector2::new(1.0, 0.0));
+            self.x[W5] -= u[1] * self.x[W2] / u[0];
+        }
+        self.x[W2] = 0.0;
+        self.modes.locked = true;
+        self.x[E_LOSS] += ke0 - self.kinetic(&self.x, self.modes.stuck);
+    }
+
+    /// Applies the transitions whose event function is negative at the
+    /// located event state.
+    fn transitions(&mut self, g0: &[f64; 4], g: &[f64; 4], cmd: &DriveCommand) {
+        let hit = |k: usize| g0[k] >= 0.0 && g[k] < 0.0;
+        let limit = self.params.vehicle.static_torque;
+        if hit(STICK) {
+            if self.holding_torque(&self.x, self.modes.locked, cmd).abs() <= limit {
+                self.stick();
+            } else if self.modes.armed {
+                // Entered the band but driven through: watch the zero crossing.
+                self.modes.armed = false;
+            } else {
+                // Crossed zero and driven on: a reversal.
+                self.modes.roll_dir = -self.modes.roll_dir;
+            }
+        }
+        if hit(BREAK) && self.modes.stuck {
+            let h = self.holding_torque(&self.x, self.modes.locked, cmd);
+            self.break_away(h);
+        }
+        if hit(LOCK) && !self.modes.locked {
+            self.lock();
+        }
+        if hit(UNLOCK) && self.modes.locked {
+            self.modes.locked = false;
+        }
+    }
+
+    /// End-of-substep bookkeeping: exact constraints, arming.
+    fn finish(&mut self, cmd: &DriveCommand) {
+        if self.modes.locked {
+            self.x[W2] = 0.0;
+        }
+        if self.modes.stuck {
+            // Remove rounding drift: the constraint holds exactly.
+            self.x[W5] = self.gear.k_idle * self.x[W2];
+            return;
+        }
+        if !self.modes.armed {
+            let w = self.modes.roll_dir * self.gear.omega_arm(self.x[W2], self.x[W5]);
+            if w > self.params.stick_speed {
+                self.modes.armed = true;
+            } else if w >= 0.0 {
+                // Degenerate case: never left the band, now decelerating
+                // towards 0 (asymptotically, sat being smooth).
+                let m = self.modes;
+                let decel = m.roll_dir * self.eval(&self.x, &m, cmd).a_arm < 0.0;
+                if decel
+                    && self.holding_torque(&self.x, m.locked, cmd).abs()
+                        <= self.params.vehicle.static_torque
+                {
+                    self.stick();
+                }
+            }
+        }
+    }
+
+    /// One internal step of length `h` with transitions located inside.
+    pub(crate) fn step(&mut self, cmd: &DriveCommand, h: f64) {
+        let tol = 1e-12 * self.params.solver_step;
+        let mut left = h;
+        for _ in 0..MAX_EVENTS {
+            let g0 = self.events(&self.x, cmd);
+            let x1 = self.rk4(&self.x, cmd, left);
+            let g1 = self.events(&x1, cmd);
+            if !fired(&g0, &g1) {
+                self.x = x1;
+                self.finish(cmd);
+                return;
+            }
+            // Bisection on the sub-step length: `lo` has no event, `hi` has.
+            let (mut lo, mut hi, mut xh, mut gh) = (0.0, left, x1, g1);
+            while hi - lo > tol {
+                let mid = 0.5 * (lo + hi);
+                let xm = self.rk4(&self.x, cmd, mid);
+                let gm = self.events(&xm, cmd);
+                if fired(&g0, &gm) {
+                    (hi, xh, gh) = (mid, xm, gm);
+                } else {
+                    lo = mid;
+                }
+            }
+            self.x = xh;
+            self.transitions(&g0, &gh, cmd);
+            self.finish(cmd);
+            self.release(cmd);
+            left -= hi;
+            if left <= tol {
+                return;
+            }
+        }
+        self.x = self.rk4(&self.x, cmd, left);
+        self.finish(cmd);
+    }
+
+    pub(crate) fn outputs_now(&self, cmd: &DriveCommand) -> PlantOutputs {
+        let x = &self.x;
+        let ev = self.eval(x, &self.modes, cmd);
+        let (e, m) = (&self.params.engine, &self.params.motor);
+        PlantOutputs {
+            omega2: x[W2],
+            omega5: x[W5],
+            omega_arm: self.omega_arm_of(x, self.modes.stuck),
+            theta_arm: x[TH],
+            v2: ev.v2,
+            v5: ev.v5,
+            i2: x[I2],
+            i5: x[I5],
+            tau2: e.k * x[I2],
+            tau5: m.k * x[I5],
+            wheel_torque: ev.tau_c,
+            engine_power: ev.v2 * x[I2],
+            battery_power: ev.v5 * x[I5],
+            engine_energy: x[E_ENG],
+            battery_energy: x[E_BAT],
+            stored_energy: self.kinetic(x, self.modes.stuck) + self.magnetic(x),
+            loss_energy: x[E_LOSS],
+            load_energy: x[E_LOAD],
+            throughput_energy: x[E_THRU],
+            wheel_stuck: self.modes.stuck,
+            clutch_locked: self.modes.locked,
+        }
+    }
+}

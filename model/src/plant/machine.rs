@@ -1,0 +1,156 @@
+//! Armature-controlled DC machines (engine j = 2, DC motor j = 5) and their
+//! inner speed loops (paper Fig. 4, MODEL.md §3).
+
+use serde::{Deserialize, Serialize};
+
+/// One DC machine (FMI prefix `engine.` or `motor.`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MachineParams {
+    /// Rotor inertia `J` (kg·m²), > 0.
+    pub j: f64,
+    /// Viscous friction `b` (N·m·s/rad), ≥ 0.
+    pub b: f64,
+    /// Torque / back-EMF constant `K` (N·m/A = V·s/rad), > 0.
+    pub k: f64,
+    /// Armature resistance `R` (Ω), > 0.
+    pub r: f64,
+    /// Armature inductance `L` (H), > 0.
+    pub l: f64,
+    /// Table 1 shaft load `load` (N·m), applied as load·sat(ω), ≥ 0.
+    pub load: f64,
+    /// Drive voltage limit `V_max` (V), > 0: the drive outputs V ∈ [−V_max, V_max].
+    pub v_max: f64,
+}
+
+impl MachineParams {
+    /// Paper Table 1, engine modelled as a DC motor.
+    pub fn engine_default() -> Self {
+        MachineParams {
+            j: 0.01,
+            b: 0.1,
+            k: 10.0,
+            r: 1.0,
+            l: 0.5,
+            load: 0.001,
+            v_max: 48.0,
+        }
+    }
+
+    /// Paper Table 1, DC motor.
+    pub fn motor_default() -> Self {
+        MachineParams {
+            k: 8.0,
+            ..Self::engine_default()
+        }
+    }
+}
+
+/// Tuning of one inner speed loop (FMI prefix `engine.loop.` / `motor.loop.`).
+///
+/// The gains are *computed* from these by pole placement on the design
+/// inertia J_d = J_j + k_j²·J_v (the machine plus its share of the vehicle,
+/// i.e. the inertia it sees when the other shaft is held by its own loop):
+///
+/// * current loop: V = K·ω + R·i* + k_c·(i* − i) cancels the back-EMF and
+///   the resistance exactly, so L·di/dt = (R + k_c)(i* − i): a first-order
+///   lag with pole −`current_bandwidth`, k_c = L·ω_c − R. This is the
+///   current feedback that damps the ζ ≈ 0.04 electromechanical mode.
+/// * speed loop, I-P form (proportional on the measurement only, so a
+///   reference step excites no zero and gives no overshoot):
+///   i* = z − k_p·ω, dz/dt = k_i·(ω_ref − ω). With an ideal current loop the
+///   closed loop is J_d·s² + (K·k_p + b)·s + K·k_i, hence
+///   k_p = (2ζω_n·J_d − b)/K, k_i = ω_n²·J_d/K.
+/// * anti-windup by back-calculation: dz/dt gets + k_aw·(V − V_unsat)/(R + k_c),
+///   the current the saturated voltage can actually command.
+///
+/// Defaults ω_n = 12 rad/s, ζ = 1.1, ω_c = 200 rad/s, k_aw = 40 1/s. With
+/// the other shaft held stiffly by its own loop, each machine sees exactly
+/// J_d, so the coupled closed loop (gear coupled, vehicle rolling) follows
+/// the design: measured 0 % overshoot and 2 % settling in 0.53 s for steps
+/// of 0.5–2 rad/s of either machine, including steps that saturate V
+/// (`plant_loops`). At idle (wheel stuck, ring free) the engine sees only
+/// J2 + k_idle²·J5 ≈ 0.013 kg·m², ~10× less than J_d; the fast current loop
+/// keeps it over-damped (0 % overshoot, 0.71 s). The fastest closed-loop
+/// pole is the current loop, |λ|·h = 0.2 at h = 1 ms (RK4-stable, accurate).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SpeedLoopParams {
+    /// Speed-loop natural frequency ω_n (rad/s), > 0.
+    pub bandwidth: f64,
+    /// Speed-loop damping ratio ζ, > 0.
+    pub damping: f64,
+    /// Current-loop bandwidth ω_c (rad/s), > 0.
+    pub current_bandwidth: f64,
+    /// Anti-windup back-calculation gain k_aw (1/s), > 0.
+    pub anti_windup: f64,
+}
+
+impl Default for SpeedLoopParams {
+    fn default() -> Self {
+        SpeedLoopParams {
+            bandwidth: 12.0,
+            damping: 1.1,
+            current_bandwidth: 200.0,
+            anti_windup: 40.0,
+        }
+    }
+}
+
+/// Gains derived from [`SpeedLoopParams`] (see there for the design).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LoopGains {
+    /// Design inertia J_d (kg·m²).
+    pub j_design: f64,
+    /// Speed proportional gain k_p (A·s/rad), on the measurement.
+    pub kp: f64,
+    /// Speed integral gain k_i (A/rad).
+    pub ki: f64,
+    /// Current feedback gain k_c (V/A).
+    pub kc: f64,
+    /// Anti-windup gain k_aw (1/s).
+    pub kaw: f64,
+}
+
+impl LoopGains {
+    /// Pole placement on `j_design` (kg·m²).
+    pub fn design(m: &MachineParams, lp: &SpeedLoopParams, j_design: f64) -> LoopGains {
+        let wn = lp.bandwidth;
+        LoopGains {
+            j_design,
+            kp: ((2.0 * lp.damping * wn * j_design - m.b) / m.k).max(0.0),
+            ki: wn * wn * j_design / m.k,
+            kc: (m.l * lp.current_bandwidth - m.r).max(0.0),
+            kaw: lp.anti_windup,
+        }
+    }
+
+    /// Integrator value that makes the commanded current equal `i` (A) at
+    /// shaft speed `omega` (rad/s): bumpless enabling (first V = K·ω + R·i).
+    pub fn bumpless_state(&self, omega: f64, i: f64) -> f64 {
+        i + self.kp * omega
+    }
+}
+
+/// Drive output of an enabled loop: `(v, dz/dt)` — armature voltage (V,
+/// limited) and integrator rate (A/s) for reference `omega_ref`, speed
+/// `omega` (rad/s), current `i` (A), integrator `z` (A).
+pub fn loop_law(
+    m: &MachineParams,
+    g: &LoopGains,
+    omega_ref: f64,
+    omega: f64,
+    i: f64,
+    z: f64,
+) -> (f64, f64) {
+    let i_cmd = z - g.kp * omega;
+    let v_unsat = m.k * omega + m.r * i_cmd + g.kc * (i_cmd - i);
+    let v = v_unsat.clamp(-m.v_max, m.v_max);
+    let dz = g.ki * (omega_ref - omega) + g.kaw * (v - v_unsat) / (m.r + g.kc);
+    (v, dz)
+}
+
+/// Smoothed sign used for every Coulomb-type torque: sat(ω) = tanh(ω/ω_ε).
+/// Odd, continuous and smooth (so RK4 keeps its order and the friction power
+/// τ·sat(ω)·ω is ≥ 0); |sat| → 1 for |ω| ≫ ω_ε.
+pub fn sat(omega: f64, band: f64) -> f64 {
+    (omega / band).tanh()
+}
