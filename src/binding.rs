@@ -27,10 +27,9 @@ pub struct Calculated {
 pub struct Adapter {
     pub params: Parameters,
     pub inputs: Inputs,
-    #[serde(skip, default = "nan_calculated")]
     pub calculated: Calculated,
-    #[serde(skip, default = "initial_outputs")]
     pub outputs: Outputs,
+    #[serde(with = "fuzzy::as_json")]
     rule_base: fuzzy::RuleBase,
     system: Option<System>,
 }

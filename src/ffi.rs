@@ -118,7 +118,9 @@ impl CLogger {
 }
 
 fn sink_of(logger: Option<CLogger>) -> Option<LogSink> {
-    logger.map(|l| -> LogSink { Box::new(move |status, category, text| l.send(status, category, text)) })
+    logger.map(|l| -> LogSink {
+        Box::new(move |status, category, text| l.send(status, category, text))
+    })
 }
 
 fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
@@ -241,10 +243,8 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
             match unsafe { c_str(p) } {
                 Some(s) => names.push(s),
                 None => {
-                    return inst.bad_argument(
-                        F,
-                        &format!("categories[{i}] is NULL or not UTF-8"),
-                    ) as fmi2Status
+                    return inst.bad_argument(F, &format!("categories[{i}] is NULL or not UTF-8"))
+                        as fmi2Status
                 }
             }
         }
@@ -284,7 +284,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
     };
     let refuse = |text: String| -> fmi2Component {
         if let Some(l) = make_logger() {
-            l.send(Status::Error, "logStatusError", &format!("fmi2Instantiate: {text}"));
+            l.send(
+                Status::Error,
+                "logStatusError",
+                &format!("fmi2Instantiate: {text}"),
+            );
         }
         std::ptr::null_mut()
     };
@@ -322,7 +326,9 @@ pub unsafe extern "C" fn fmi2Instantiate(
             instance,
         })) as fmi2Component
     }));
-    result.unwrap_or_else(|payload| refuse(format!("internal error: {}", panic_text(payload.as_ref()))))
+    result.unwrap_or_else(|payload| {
+        refuse(format!("internal error: {}", panic_text(payload.as_ref())))
+    })
 }
 
 /// # Safety
@@ -390,7 +396,13 @@ unsafe fn simple_call(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` per the FMI contract.
-    unsafe { simple_call(c, "fmi2EnterInitializationMode", Instance::enter_initialization_mode) }
+    unsafe {
+        simple_call(
+            c,
+            "fmi2EnterInitializationMode",
+            Instance::enter_initialization_mode,
+        )
+    }
 }
 
 /// # Safety
@@ -398,7 +410,13 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     // SAFETY: `c` per the FMI contract.
-    unsafe { simple_call(c, "fmi2ExitInitializationMode", Instance::exit_initialization_mode) }
+    unsafe {
+        simple_call(
+            c,
+            "fmi2ExitInitializationMode",
+            Instance::exit_initialization_mode,
+        )
+    }
 }
 
 /// # Safety
@@ -487,7 +505,11 @@ pub unsafe extern "C" fn fmi2GetReal(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     // SAFETY: forwarded FMI contract.
-    unsafe { with_arrays(c, "fmi2GetReal", vr, nvr, value, |i, v, out| i.get_real(v, out)) }
+    unsafe {
+        with_arrays(c, "fmi2GetReal", vr, nvr, value, |i, v, out| {
+            i.get_real(v, out)
+        })
+    }
 }
 
 /// # Safety
@@ -500,7 +522,11 @@ pub unsafe extern "C" fn fmi2GetInteger(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: forwarded FMI contract.
-    unsafe { with_arrays(c, "fmi2GetInteger", vr, nvr, value, |i, v, out| i.get_integer(v, out)) }
+    unsafe {
+        with_arrays(c, "fmi2GetInteger", vr, nvr, value, |i, v, out| {
+            i.get_integer(v, out)
+        })
+    }
 }
 
 /// # Safety
@@ -587,8 +613,10 @@ pub unsafe extern "C" fn fmi2GetString(
     const F: &str = "fmi2GetString";
     let body = |inst: &mut Instance<Adapter>| {
         // SAFETY: the importer passes arrays of nvr elements (NULL checked).
-        let (Some(vrs), Some(_)) = (unsafe { slice(vr, nvr) }, unsafe { slice_mut(value, nvr) }) else {
-            return inst.bad_argument(F, &format!("vr or value is NULL with nvr = {nvr}")) as fmi2Status;
+        let (Some(vrs), Some(_)) = (unsafe { slice(vr, nvr) }, unsafe { slice_mut(value, nvr) })
+        else {
+            return inst.bad_argument(F, &format!("vr or value is NULL with nvr = {nvr}"))
+                as fmi2Status;
         };
         inst.string_access(F, vrs, false) as fmi2Status
     };
@@ -609,7 +637,8 @@ pub unsafe extern "C" fn fmi2SetString(
     let body = |inst: &mut Instance<Adapter>| {
         // SAFETY: the importer passes arrays of nvr elements (NULL checked).
         let (Some(vrs), Some(_)) = (unsafe { slice(vr, nvr) }, unsafe { slice(value, nvr) }) else {
-            return inst.bad_argument(F, &format!("vr or value is NULL with nvr = {nvr}")) as fmi2Status;
+            return inst.bad_argument(F, &format!("vr or value is NULL with nvr = {nvr}"))
+                as fmi2Status;
         };
         inst.string_access(F, vrs, true) as fmi2Status
     };
@@ -636,7 +665,10 @@ unsafe fn boxed_state<'a>(state: fmi2FMUstate) -> Option<&'a mut BoxedState> {
 /// # Safety
 /// FMI contract: `c` from `fmi2Instantiate`; `FMUstate` points to a state slot (NULL or ours).
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
     const F: &str = "fmi2GetFMUstate";
     let body = |inst: &mut Instance<Adapter>| {
         if FMUstate.is_null() {
@@ -647,7 +679,10 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FM
         if slot.is_null() {
             match inst.get_fmu_state() {
                 Ok(snapshot) => {
-                    *slot = Box::into_raw(Box::new(BoxedState { tag: STATE_TAG, snapshot })) as fmi2FMUstate;
+                    *slot = Box::into_raw(Box::new(BoxedState {
+                        tag: STATE_TAG,
+                        snapshot,
+                    })) as fmi2FMUstate;
                     OK
                 }
                 Err(s) => s as fmi2Status,
@@ -673,7 +708,9 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
         // SAFETY: a state we returned earlier, or NULL (checked).
         match unsafe { boxed_state(FMUstate) } {
             Some(b) => inst.set_fmu_state(&b.snapshot) as fmi2Status,
-            None => inst.bad_argument(F, "FMUstate is NULL or not a state of this FMU") as fmi2Status,
+            None => {
+                inst.bad_argument(F, "FMUstate is NULL or not a state of this FMU") as fmi2Status
+            }
         }
     };
     // SAFETY: `c` per the FMI contract.
@@ -683,7 +720,10 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
 /// # Safety
 /// FMI contract: `c` from `fmi2Instantiate`; `FMUstate` points to a slot holding NULL or ours.
 #[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
     const F: &str = "fmi2FreeFMUstate";
     let body = |inst: &mut Instance<Adapter>| {
         if FMUstate.is_null() {
@@ -722,7 +762,8 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     let body = |inst: &mut Instance<Adapter>| {
         // SAFETY: a state we returned earlier, or NULL (checked).
         let Some(b) = (unsafe { boxed_state(FMUstate) }) else {
-            return inst.bad_argument(F, "FMUstate is NULL or not a state of this FMU") as fmi2Status;
+            return inst.bad_argument(F, "FMUstate is NULL or not a state of this FMU")
+                as fmi2Status;
         };
         if size.is_null() {
             return inst.bad_argument(F, "size is NULL") as fmi2Status;
@@ -754,7 +795,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     let body = |inst: &mut Instance<Adapter>| {
         // SAFETY: a state we returned earlier, or NULL (checked).
         let Some(b) = (unsafe { boxed_state(FMUstate) }) else {
-            return inst.bad_argument(F, "FMUstate is NULL or not a state of this FMU") as fmi2Status;
+            return inst.bad_argument(F, "FMUstate is NULL or not a state of this FMU")
+                as fmi2Status;
         };
         let bytes = match inst.serialize_fmu_state(F, &b.snapshot) {
             Ok(bytes) => bytes,
@@ -800,7 +842,10 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
         // SAFETY: non-NULL pointer to the importer's state slot.
         let slot = unsafe { &mut *FMUstate };
         if slot.is_null() {
-            *slot = Box::into_raw(Box::new(BoxedState { tag: STATE_TAG, snapshot })) as fmi2FMUstate;
+            *slot = Box::into_raw(Box::new(BoxedState {
+                tag: STATE_TAG,
+                snapshot,
+            })) as fmi2FMUstate;
             return OK;
         }
         // SAFETY: a non-NULL slot holds a state we returned earlier (FMI contract).
@@ -850,7 +895,10 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
 ) -> fmi2Status {
     const F: &str = "fmi2SetRealInputDerivatives";
     let body = |inst: &mut Instance<Adapter>| {
-        inst.unsupported(F, "canInterpolateInputs is false: inputs are held over each step") as fmi2Status
+        inst.unsupported(
+            F,
+            "canInterpolateInputs is false: inputs are held over each step",
+        ) as fmi2Status
     };
     // SAFETY: `c` per the FMI contract.
     unsafe { with_instance(c, F, body) }

@@ -9,11 +9,13 @@ fn main() {
     let mut points: Vec<(f64, Inputs)> = Vec::new();
     for a in args.iter().skip(1) {
         let f: Vec<f64> = a.split(':').map(|x| x.parse().unwrap_or(0.0)).collect();
-        let mut i = Inputs::default();
-        i.accelerator = f.get(1).copied().unwrap_or(0.0);
-        i.brake = f.get(2).copied().unwrap_or(0.0);
-        i.reverse = f.get(3).copied().unwrap_or(0.0) != 0.0;
-        i.engine_failed = f.get(4).copied().unwrap_or(0.0) != 0.0;
+        let i = Inputs {
+            accelerator: f.get(1).copied().unwrap_or(0.0),
+            brake: f.get(2).copied().unwrap_or(0.0),
+            reverse: f.get(3).copied().unwrap_or(0.0) != 0.0,
+            engine_failed: f.get(4).copied().unwrap_or(0.0) != 0.0,
+            ..Inputs::default()
+        };
         points.push((f[0], i));
     }
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../resources/rulebase.json");
@@ -24,11 +26,31 @@ fn main() {
     println!("t\tacc\tbrk\tw2\tw5\twarm\ttarget\tcond\tPbat\tPeng\tflc_a\tflc_d");
     for k in 0..n {
         let t = k as f64 * h;
-        let inp = points.iter().rev().find(|(t0, _)| *t0 <= t + 1e-9).map(|p| p.1).unwrap_or_default();
-        s.advance_to(t + h, &inp, &mut |e| eprintln!("{:.2} {e}", t)).expect("step");
+        let inp = points
+            .iter()
+            .rev()
+            .find(|(t0, _)| *t0 <= t + 1e-9)
+            .map(|p| p.1)
+            .unwrap_or_default();
+        s.advance_to(t + h, &inp, &mut |e| eprintln!("{:.2} {e}", t))
+            .expect("step");
         if (k + 1) % 25 == 0 {
             let o = s.outputs();
-            println!("{:.2}\t{:.2}\t{:.2}\t{:.4}\t{:.4}\t{:.4}\t{:.4}\t{}\t{:.3}\t{:.3}\t{:.3}\t{:.3}", t + h, inp.accelerator, inp.brake, o.engine_speed, o.motor_speed, o.wheel_speed, o.speed_target, o.driving_condition, o.battery_power, o.engine_power, o.flc_acceleration, o.flc_deceleration);
+            println!(
+                "{:.2}\t{:.2}\t{:.2}\t{:.4}\t{:.4}\t{:.4}\t{:.4}\t{}\t{:.3}\t{:.3}\t{:.3}\t{:.3}",
+                t + h,
+                inp.accelerator,
+                inp.brake,
+                o.engine_speed,
+                o.motor_speed,
+                o.wheel_speed,
+                o.speed_target,
+                o.driving_condition,
+                o.battery_power,
+                o.engine_power,
+                o.flc_acceleration,
+                o.flc_deceleration
+            );
         }
     }
 }

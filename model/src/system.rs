@@ -27,7 +27,10 @@ pub enum ModelError {
     Plant(PlantError),
     Controller(ControllerError),
     /// The integration produced a non-finite value (a parameter set far outside its design).
-    NotFinite { variable: &'static str, time: f64 },
+    NotFinite {
+        variable: &'static str,
+        time: f64,
+    },
 }
 
 impl fmt::Display for ModelError {
@@ -58,7 +61,7 @@ impl From<ControllerError> for ModelError {
 }
 
 /// The model's outputs at the current instant.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Outputs {
     pub engine_speed: f64,
     pub motor_speed: f64,
@@ -98,6 +101,7 @@ pub struct Outputs {
 /// Serialized form of a [`System`]: the FLC is stored as its rule base plus its memory.
 #[derive(Clone, Serialize, Deserialize)]
 struct SystemData {
+    #[serde(with = "fuzzy::as_json")]
     rule_base: RuleBase,
     held_outputs: Vec<f64>,
     plant: Plant,
@@ -161,7 +165,11 @@ impl TryFrom<SystemData> for System {
 
 impl System {
     /// Validates everything and starts at rest at `start_time`.
-    pub fn new(params: &Parameters, rule_base: &RuleBase, start_time: f64) -> Result<System, ModelError> {
+    pub fn new(
+        params: &Parameters,
+        rule_base: &RuleBase,
+        start_time: f64,
+    ) -> Result<System, ModelError> {
         let plant = Plant::new(&params.plant)?;
         let engine = Engine::new(rule_base).map_err(|e| {
             ModelError::Controller(ControllerError::RuleBase {

@@ -89,7 +89,11 @@ impl Logger {
     }
 
     /// `fmi2SetDebugLogging`: no categories means all; `logAll` means all.
-    pub fn configure(&mut self, logging_on: bool, categories: &[&str]) -> Result<(), UnknownCategory> {
+    pub fn configure(
+        &mut self,
+        logging_on: bool,
+        categories: &[&str],
+    ) -> Result<(), UnknownCategory> {
         let mut enabled = [categories.is_empty(); 6];
         for &name in categories {
             if name == "logAll" {
@@ -100,8 +104,9 @@ impl Logger {
                 return Err(UnknownCategory(name.to_string()));
             }
         }
-        debug_assert!(LOG_CATEGORIES.iter().all(|n| *n == "logAll"
-            || Category::ALL.iter().any(|c| c.name() == *n)));
+        debug_assert!(LOG_CATEGORIES
+            .iter()
+            .all(|n| *n == "logAll" || Category::ALL.iter().any(|c| c.name() == *n)));
         self.logging_on = logging_on;
         self.enabled = enabled;
         Ok(())

@@ -303,8 +303,10 @@ impl<S: Slave> Instance<S> {
     }
 
     pub fn exit_initialization_mode(&mut self) -> Status {
-        if let Err(s) = self.require("fmi2ExitInitializationMode", &[FmiState::InitializationMode])
-        {
+        if let Err(s) = self.require(
+            "fmi2ExitInitializationMode",
+            &[FmiState::InitializationMode],
+        ) {
             return s;
         }
         if let Err(e) = self.refresh() {
@@ -317,7 +319,11 @@ impl<S: Slave> Instance<S> {
     pub fn terminate(&mut self) -> Status {
         if let Err(s) = self.require(
             "fmi2Terminate",
-            &[FmiState::StepComplete, FmiState::StepFailed, FmiState::StepCanceled],
+            &[
+                FmiState::StepComplete,
+                FmiState::StepFailed,
+                FmiState::StepCanceled,
+            ],
         ) {
             return s;
         }
@@ -364,9 +370,7 @@ impl<S: Slave> Instance<S> {
     /// Validates a value-reference array for a getter/setter of `ty`.
     fn var(&mut self, function: &str, vr: u32, ty: VarType) -> Result<&'static VarDef, Status> {
         match lookup(vr) {
-            None => Err(self.error(format_args!(
-                "{function}: unknown value reference {vr}"
-            ))),
+            None => Err(self.error(format_args!("{function}: unknown value reference {vr}"))),
             Some(v) if v.ty != ty => Err(self.error(format_args!(
                 "{function}: value reference {vr} is {} of type {:?}, not {ty:?}",
                 v.name, v.ty
@@ -483,7 +487,10 @@ impl<S: Slave> Instance<S> {
                 worst = worst.max(Status::Discard);
                 continue;
             }
-            let (lo, hi) = (v.min.unwrap_or(f64::NEG_INFINITY), v.max.unwrap_or(f64::INFINITY));
+            let (lo, hi) = (
+                v.min.unwrap_or(f64::NEG_INFINITY),
+                v.max.unwrap_or(f64::INFINITY),
+            );
             if value < lo || value > hi {
                 if v.clamp {
                     let clamped = value.clamp(lo, hi);
@@ -531,11 +538,17 @@ impl<S: Slave> Instance<S> {
                 return s;
             }
             let x = f64::from(value);
-            let (lo, hi) = (v.min.unwrap_or(f64::NEG_INFINITY), v.max.unwrap_or(f64::INFINITY));
+            let (lo, hi) = (
+                v.min.unwrap_or(f64::NEG_INFINITY),
+                v.max.unwrap_or(f64::INFINITY),
+            );
             if x < lo || x > hi {
                 self.logger.status(
                     Status::Discard,
-                    format_args!("{F}: {} = {value} is outside [{lo}, {hi}]; value not taken", v.name),
+                    format_args!(
+                        "{F}: {} = {value} is outside [{lo}, {hi}]; value not taken",
+                        v.name
+                    ),
                 );
                 worst = worst.max(Status::Discard);
                 continue;
@@ -571,7 +584,11 @@ impl<S: Slave> Instance<S> {
 
     /// The model has no String variables: any value reference is unknown.
     pub fn string_access(&mut self, function: &str, vrs: &[u32], setter: bool) -> Status {
-        let states = if setter { Self::SET_STATES } else { Self::GET_STATES };
+        let states = if setter {
+            Self::SET_STATES
+        } else {
+            Self::GET_STATES
+        };
         if let Err(s) = self.require(function, states) {
             return s;
         }
@@ -626,11 +643,15 @@ impl<S: Slave> Instance<S> {
         }
     }
 
+    /// The FMU is synchronous: a step is never in progress, so there is nothing to cancel.
     pub fn cancel_step(&mut self) -> Status {
-        if let Err(s) = self.require("fmi2CancelStep", &[]) {
-            return s;
+        if self.state == FmiState::Fatal {
+            return Status::Fatal;
         }
-        Status::Error
+        let state = self.state;
+        self.error(format_args!(
+            "fmi2CancelStep is only allowed while a step is in progress (stepInProgress); this FMU completes every fmi2DoStep synchronously (state is {state})"
+        ))
     }
 
     const STATUS_STATES: &'static [FmiState] = &[
@@ -640,7 +661,12 @@ impl<S: Slave> Instance<S> {
         FmiState::Terminated,
     ];
 
-    fn status_query(&mut self, function: &str, kind: i32, expected: StatusKind) -> Result<(), Status> {
+    fn status_query(
+        &mut self,
+        function: &str,
+        kind: i32,
+        expected: StatusKind,
+    ) -> Result<(), Status> {
         self.require(function, Self::STATUS_STATES)?;
         match StatusKind::from_raw(kind) {
             Some(k) if k == expected => Ok(()),
@@ -744,7 +770,11 @@ impl<S: Slave> Instance<S> {
         Status::Ok
     }
 
-    pub fn serialize_fmu_state(&mut self, function: &str, snap: &Snapshot<S>) -> Result<Vec<u8>, Status> {
+    pub fn serialize_fmu_state(
+        &mut self,
+        function: &str,
+        snap: &Snapshot<S>,
+    ) -> Result<Vec<u8>, Status> {
         self.require(function, Self::STATE_STATES)?;
         snapshot::encode(GUID, snap).map_err(|e| self.error(format_args!("{function}: {e}")))
     }

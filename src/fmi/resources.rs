@@ -68,7 +68,11 @@ mod tests {
             "file:/tmp/a%20b/resources",
             "file://localhost/tmp/a%20b/resources",
         ] {
-            assert_eq!(resource_dir(loc).unwrap(), PathBuf::from("/tmp/a b/resources"), "{loc}");
+            assert_eq!(
+                resource_dir(loc).unwrap(),
+                PathBuf::from("/tmp/a b/resources"),
+                "{loc}"
+            );
         }
         assert_eq!(
             resource_dir("file:///tmp/%C3%A9t%C3%A9/r%25").unwrap(),
@@ -79,8 +83,14 @@ mod tests {
     #[test]
     fn refusals() {
         assert_eq!(resource_dir(""), Err(ResourceError::Missing));
-        assert!(matches!(resource_dir("/tmp/x"), Err(ResourceError::NotAUri { .. })));
-        assert!(matches!(resource_dir("http://x/y"), Err(ResourceError::NotFile { .. })));
+        assert!(matches!(
+            resource_dir("/tmp/x"),
+            Err(ResourceError::NotAUri { .. })
+        ));
+        assert!(matches!(
+            resource_dir("http://x/y"),
+            Err(ResourceError::NotFile { .. })
+        ));
         assert!(matches!(
             resource_dir("file://server/share"),
             Err(ResourceError::RemoteHost { .. })

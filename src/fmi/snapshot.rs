@@ -40,7 +40,10 @@ impl fmt::Display for SnapshotError {
                 "serialized state is truncated: {len} bytes, at least {needed} needed"
             ),
             SnapshotError::BadMagic => {
-                write!(f, "serialized state does not start with the HybridTransmission magic")
+                write!(
+                    f,
+                    "serialized state does not start with the HybridTransmission magic"
+                )
             }
             SnapshotError::Version { found, expected } => write!(
                 f,
@@ -80,7 +83,7 @@ pub fn encode<T: Serialize>(guid: &str, value: &T) -> Result<Vec<u8>, SnapshotEr
     Ok(out)
 }
 
-fn take<'a>(bytes: &'a [u8], at: usize, n: usize) -> Result<&'a [u8], SnapshotError> {
+fn take(bytes: &[u8], at: usize, n: usize) -> Result<&[u8], SnapshotError> {
     at.checked_add(n)
         .and_then(|end| bytes.get(at..end))
         .ok_or(SnapshotError::Truncated {
@@ -113,12 +116,10 @@ pub fn decode<T: DeserializeOwned>(guid: &str, bytes: &[u8]) -> Result<T, Snapsh
     m8.copy_from_slice(m_bytes);
     let m = usize::try_from(u64::from_le_bytes(m8)).unwrap_or(usize::MAX);
     let payload_at = 24 + n;
-    let crc_at = payload_at
-        .checked_add(m)
-        .ok_or(SnapshotError::Truncated {
-            len: bytes.len(),
-            needed: usize::MAX,
-        })?;
+    let crc_at = payload_at.checked_add(m).ok_or(SnapshotError::Truncated {
+        len: bytes.len(),
+        needed: usize::MAX,
+    })?;
     let stored = u32_at(bytes, crc_at)?;
     let computed = crc32fast::hash(&bytes[..crc_at]);
     if stored != computed {

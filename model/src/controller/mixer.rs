@@ -34,7 +34,8 @@ impl Mixer {
         if target <= 0.0 {
             self.idle_speed
         } else {
-            (target / self.gear.k_sun).clamp(self.idle_speed, self.engine_max_speed.max(self.idle_speed))
+            (target / self.gear.k_sun)
+                .clamp(self.idle_speed, self.engine_max_speed.max(self.idle_speed))
         }
     }
 
@@ -69,7 +70,11 @@ impl Mixer {
 
     /// Highest reverse wheel speed (magnitude) with the engine at idle (or stopped).
     pub fn reverse_limit(&self, engine_available: bool) -> f64 {
-        let engine = if engine_available { self.idle_speed } else { 0.0 };
+        let engine = if engine_available {
+            self.idle_speed
+        } else {
+            0.0
+        };
         (self.gear.k_ring * self.motor_max_speed - self.gear.k_sun * engine).max(0.0)
     }
 }

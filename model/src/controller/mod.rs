@@ -102,15 +102,61 @@ impl ControllerParams {
         let positive = "must be finite and > 0";
         let non_negative = "must be finite and >= 0";
         let checks: [(&'static str, f64, bool, &'static str); 9] = [
-            ("engine.idle_speed", self.idle_speed, self.idle_speed >= 0.0, non_negative),
-            ("engine.max_speed", self.engine_max_speed, self.engine_max_speed >= self.idle_speed, "must be finite and >= engine.idle_speed"),
-            ("vehicle.top_speed", self.top_speed, self.top_speed >= 0.0, non_negative),
-            ("vehicle.reverse_top_speed", self.reverse_top_speed, self.reverse_top_speed >= 0.0, non_negative),
-            ("controller.period", self.period, self.period > 0.0, positive),
-            ("controller.max_acceleration", self.max_acceleration, self.max_acceleration >= 0.0, non_negative),
-            ("controller.max_deceleration", self.max_deceleration, self.max_deceleration > 0.0, positive),
-            ("controller.rate_filter", self.rate_filter, self.rate_filter >= 0.0 && self.rate_filter <= rate::MAX_WINDOW as f64 * self.period, "must be finite, >= 0 and at most 64 controller periods"),
-            ("controller.standstill_speed", self.standstill_speed, self.standstill_speed >= 0.0, non_negative),
+            (
+                "engine.idle_speed",
+                self.idle_speed,
+                self.idle_speed >= 0.0,
+                non_negative,
+            ),
+            (
+                "engine.max_speed",
+                self.engine_max_speed,
+                self.engine_max_speed >= self.idle_speed,
+                "must be finite and >= engine.idle_speed",
+            ),
+            (
+                "vehicle.top_speed",
+                self.top_speed,
+                self.top_speed >= 0.0,
+                non_negative,
+            ),
+            (
+                "vehicle.reverse_top_speed",
+                self.reverse_top_speed,
+                self.reverse_top_speed >= 0.0,
+                non_negative,
+            ),
+            (
+                "controller.period",
+                self.period,
+                self.period > 0.0,
+                positive,
+            ),
+            (
+                "controller.max_acceleration",
+                self.max_acceleration,
+                self.max_acceleration >= 0.0,
+                non_negative,
+            ),
+            (
+                "controller.max_deceleration",
+                self.max_deceleration,
+                self.max_deceleration > 0.0,
+                positive,
+            ),
+            (
+                "controller.rate_filter",
+                self.rate_filter,
+                self.rate_filter >= 0.0
+                    && self.rate_filter <= rate::MAX_WINDOW as f64 * self.period,
+                "must be finite, >= 0 and at most 64 controller periods",
+            ),
+            (
+                "controller.standstill_speed",
+                self.standstill_speed,
+                self.standstill_speed >= 0.0,
+                non_negative,
+            ),
         ];
         for (name, value, ok, rule) in checks {
             if !value.is_finite() || !ok {
@@ -254,14 +300,18 @@ const MAX_VARS: usize = 8;
 impl FlcLayout {
     fn of(engine: &Engine) -> Result<FlcLayout, ControllerError> {
         let input = |n: &str| {
-            engine.input_index(n).ok_or_else(|| ControllerError::RuleBase {
-                missing: format!("no input variable {n:?}"),
-            })
+            engine
+                .input_index(n)
+                .ok_or_else(|| ControllerError::RuleBase {
+                    missing: format!("no input variable {n:?}"),
+                })
         };
         let output = |n: &str| {
-            engine.output_index(n).ok_or_else(|| ControllerError::RuleBase {
-                missing: format!("no output variable {n:?}"),
-            })
+            engine
+                .output_index(n)
+                .ok_or_else(|| ControllerError::RuleBase {
+                    missing: format!("no output variable {n:?}"),
+                })
         };
         let layout = FlcLayout {
             accelerator: input("accelerator")?,
@@ -407,7 +457,9 @@ impl Controller {
         if inputs.autonomous {
             // The robot's central unit commands the wheel speed: rate-limited tracking.
             let limit_fwd = p.top_speed.min(mixer.forward_limit(engine_available));
-            let limit_rev = p.reverse_top_speed.min(mixer.reverse_limit(engine_available));
+            let limit_rev = p
+                .reverse_top_speed
+                .min(mixer.reverse_limit(engine_available));
             let command = inputs.speed_command.clamp(-limit_rev, limit_fwd);
             let (up, down) = (p.max_acceleration * period, p.max_deceleration * period);
             let delta = command - self.target;
@@ -446,7 +498,10 @@ impl Controller {
                 Err(_) => u64::MAX, // cannot happen: the layout was taken from this engine
             };
             let newly = mask & !self.no_rule_mask;
-            for (bit, name) in [(l.acceleration, "acceleration"), (l.deceleration, "deceleration")] {
+            for (bit, name) in [
+                (l.acceleration, "acceleration"),
+                (l.deceleration, "deceleration"),
+            ] {
                 if newly & (1 << bit) != 0 {
                     events(ControllerEvent::NoRuleFired { output: name });
                 }

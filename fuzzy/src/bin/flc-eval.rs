@@ -1,0 +1,354 @@
+//! `flc-eval`: evaluate, check or print a fuzzy rule base.
+//!
+//! ```text
+//! flc-eval RULEBASE.json [INPUT.csv] [-o OUTPUT.csv] [-q]
+//! flc-eval --check RULEBASE.json
+//! flc-eval --print RULEBASE.json
+//! ```
+//!
+//! See the crate README for the CSV conventions.
+
+use std::fmt::Write as _;
+use std::io::{self, BufRead, BufWriter, Read, Write};
+use std::path::Path;
+use std::process::ExitCode;
+
+use fuzzy::{Clause, Condition, Engine, RuleBase};
+
+const USAGE: &str = "\
+usage: flc-eval RULEBASE.json [INPUT.csv] [-o OUTPUT.csv] [-q]
+       flc-eval --check RULEBASE.json
+       flc-eval --print RULEBASE.json
+
+Evaluates the rule base for every row of INPUT.csv (stdin when absent) and
+writes the input columns followed by one column per output (stdout unless -o).
+The CSV header must name every input variable (any order); other columns are
+passed through unchanged. -q silences the per-row \"no rule fired\" warnings.
+--check validates the rule base and prints OK or the located errors (exit 1).
+--print prints the rule base as Markdown tables.";
+
+enum Mode {
+    Eval {
+        rb: String,
+        input: Option<String>,
+        output: Option<String>,
+        quiet: bool,
+    },
+    Check(String),
+    Print(String),
+}
+
+fn parse_args(args: &[String]) -> Result<Mode, String> {
+    let mut positional = Vec::new();
+    let mut output = None;
+    let mut check = false;
+    let mut print = false;
+    let mut quiet = false;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "-o" | "--output" => output = Some(it.next().ok_or("-o needs a file name")?.clone()),
+            "--check" => check = true,
+            "--print" => print = true,
+            "-q" | "--quiet" => quiet = true,
+            "-h" | "--help" => return Err(String::new()),
+            s if s.starts_with('-') && s != "-" => return Err(format!("unknown option {s}")),
+            _ => positional.push(a.clone()),
+        }
+    }
+    if check && print {
+        return Err("--check and --print are exclusive".into());
+    }
+    if check || print {
+        if positional.len() != 1 || output.is_some() {
+            return Err("--check/--print take exactly one RULEBASE.json".into());
+        }
+        let p = positional.remove(0);
+        return Ok(if check {
+            Mode::Check(p)
+        } else {
+            Mode::Print(p)
+        });
+    }
+    match positional.len() {
+        1 | 2 => Ok(Mode::Eval {
+            rb: positional[0].clone(),
+            input: positional.get(1).filter(|s| s.as_str() != "-").cloned(),
+            output,
+            quiet,
+        }),
+        _ => Err("expected RULEBASE.json [INPUT.csv]".into()),
+    }
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mode = match parse_args(&args) {
+        Ok(m) => m,
+        Err(e) => {
+            if e.is_empty() {
+                println!("{USAGE}");
+                return ExitCode::SUCCESS;
+            }
+            eprintln!("flc-eval: {e}\n{USAGE}");
+            return ExitCode::from(2);
+        }
+    };
+    match mode {
+        Mode::Check(p) => check(&p),
+        Mode::Print(p) => {
+            match RuleBase::from_path(Path::new(&p)).and_then(|rb| Engine::new(&rb).map(|_| rb)) {
+                Ok(rb) => {
+                    print!("{}", render(&rb));
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("{e}");
+                    ExitCode::from(1)
+                }
+            }
+        }
+        Mode::Eval {
+            rb,
+            input,
+            output,
+            quiet,
+        } => match eval(&rb, input.as_deref(), output.as_deref(), quiet) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("flc-eval: {e}");
+                ExitCode::from(1)
+            }
+        },
+    }
+}
+
+fn check(path: &str) -> ExitCode {
+    let errors = match RuleBase::from_path(Path::new(path)) {
+        Ok(rb) => rb.validate(),
+        Err(e) => vec![e],
+    };
+    if errors.is_empty() {
+        println!("OK");
+        ExitCode::SUCCESS
+    } else {
+        for e in &errors {
+            println!("{e}");
+        }
+        ExitCode::from(1)
+    }
+}
+
+fn split_csv(line: &str) -> Vec<&str> {
+    line.split(',')
+        .map(|f| {
+            let f = f.trim();
+            f.strip_prefix('"')
+                .and_then(|g| g.strip_suffix('"'))
+                .unwrap_or(f)
+        })
+        .collect()
+}
+
+fn eval(
+    rb_path: &str,
+    input: Option<&str>,
+    output: Option<&str>,
+    quiet: bool,
+) -> Result<(), String> {
+    let mut engine = Engine::from_path(Path::new(rb_path)).map_err(|e| e.to_string())?;
+    let reader: Box<dyn BufRead> = match input {
+        Some(p) => Box::new(io::BufReader::new(
+            std::fs::File::open(p).map_err(|e| format!("{p}: {e}"))?,
+        )),
+        None => {
+            let mut s = String::new();
+            io::stdin()
+                .read_to_string(&mut s)
+                .map_err(|e| format!("stdin: {e}"))?;
+            Box::new(io::Cursor::new(s))
+        }
+    };
+    let name = input.unwrap_or("<stdin>");
+    let mut lines = reader.lines().enumerate();
+    let header = loop {
+        match lines.next() {
+            None => return Err(format!("{name}: empty input (no CSV header)")),
+            Some((_, l)) => {
+                let l = l.map_err(|e| format!("{name}: {e}"))?;
+                if !l.trim().is_empty() {
+                    break l;
+                }
+            }
+        }
+    };
+    let header = header.trim_end_matches('\r').to_owned();
+    let cols = split_csv(&header);
+    let mut col_of_input = Vec::with_capacity(engine.input_count());
+    for n in engine.input_names() {
+        match cols.iter().position(|c| *c == n) {
+            Some(i) => col_of_input.push(i),
+            None => return Err(format!("{name}: missing input column \"{n}\"")),
+        }
+    }
+    for n in engine.output_names() {
+        if cols.contains(&n) {
+            return Err(format!(
+                "{name}: column \"{n}\" clashes with an output of the rule base"
+            ));
+        }
+    }
+    let out: Box<dyn Write> = match output {
+        Some(p) => Box::new(std::fs::File::create(p).map_err(|e| format!("{p}: {e}"))?),
+        None => Box::new(io::stdout().lock()),
+    };
+    let mut out = BufWriter::new(out);
+    let out_names: Vec<String> = engine.output_names().map(str::to_owned).collect();
+    let mut head = header.clone();
+    for n in &out_names {
+        head.push(',');
+        head.push_str(n);
+    }
+    let werr = |e: io::Error| format!("write: {e}");
+    writeln!(out, "{head}").map_err(werr)?;
+    let mut x = vec![0.0; engine.input_count()];
+    let mut y = vec![0.0; engine.output_count()];
+    let mut row = String::new();
+    for (ln, l) in lines {
+        let l = l.map_err(|e| format!("{name}: {e}"))?;
+        let l = l.trim_end_matches('\r');
+        if l.trim().is_empty() {
+            continue;
+        }
+        let fields = split_csv(l);
+        if fields.len() != cols.len() {
+            return Err(format!(
+                "{name}:{}: {} fields, the header has {}",
+                ln + 1,
+                fields.len(),
+                cols.len()
+            ));
+        }
+        for (k, &c) in col_of_input.iter().enumerate() {
+            x[k] = fields[c].parse::<f64>().map_err(|_| {
+                format!(
+                    "{name}:{}: column \"{}\": not a number: \"{}\"",
+                    ln + 1,
+                    cols[c],
+                    fields[c]
+                )
+            })?;
+        }
+        let ev = engine.evaluate(&x, &mut y).map_err(|e| e.to_string())?;
+        if !quiet && !ev.all_fired() {
+            for (i, n) in out_names.iter().enumerate() {
+                if ev.no_rule_fired(i) {
+                    eprintln!(
+                        "warning: {name}:{}: no rule fired for output \"{n}\"",
+                        ln + 1
+                    );
+                }
+            }
+        }
+        row.clear();
+        row.push_str(l);
+        for v in &y {
+            let _ = write!(row, ",{v:?}");
+        }
+        writeln!(out, "{row}").map_err(werr)?;
+    }
+    out.flush().map_err(werr)?;
+    Ok(())
+}
+
+fn cond_str(c: &Condition, top: bool) -> String {
+    let parts: Vec<String> =
+        c.0.iter()
+            .map(|cl| match cl {
+                Clause::Is { variable, term } => format!("{variable} is {term}"),
+                Clause::All(v) => {
+                    let s: Vec<String> = v.iter().map(|c| cond_str(c, false)).collect();
+                    format!("({})", s.join(" AND "))
+                }
+                Clause::Any(v) => {
+                    let s: Vec<String> = v.iter().map(|c| cond_str(c, false)).collect();
+                    format!("({})", s.join(" OR "))
+                }
+                Clause::Not(c) => format!("NOT {}", cond_str(c, false)),
+            })
+            .collect();
+    if parts.len() > 1 && !top {
+        format!("({})", parts.join(" AND "))
+    } else {
+        parts.join(" AND ")
+    }
+}
+
+fn render(rb: &RuleBase) -> String {
+    let mut s = String::new();
+    if let Some(d) = &rb.description {
+        let _ = writeln!(s, "{d}\n");
+    }
+    let _ = writeln!(
+        s,
+        "implication: {:?}, aggregation: {:?}, defuzzifier: {:?}\n",
+        rb.implication, rb.aggregation, rb.defuzzifier
+    );
+    let _ = writeln!(
+        s,
+        "| variable | kind | universe | terms |\n|---|---|---|---|"
+    );
+    for (kind, list) in [("input", &rb.inputs), ("output", &rb.outputs)] {
+        for v in list {
+            let terms: Vec<String> = v
+                .terms
+                .iter()
+                .map(|t| {
+                    let (k, p): (&str, Vec<f64>) = if let Some(p) = t.triangle {
+                        ("tri", p.to_vec())
+                    } else if let Some(p) = t.trapezoid {
+                        ("trap", p.to_vec())
+                    } else if let Some(p) = t.left_shoulder {
+                        ("left", p.to_vec())
+                    } else if let Some(p) = t.right_shoulder {
+                        ("right", p.to_vec())
+                    } else {
+                        ("?", vec![])
+                    };
+                    let p: Vec<String> = p.iter().map(|x| format!("{x:.4}")).collect();
+                    format!("{} {k}({})", t.name, p.join(", "))
+                })
+                .collect();
+            let _ = writeln!(
+                s,
+                "| `{}` | {kind} | [{}, {}] | {} |",
+                v.name,
+                v.range[0],
+                v.range[1],
+                terms.join("; ")
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n| # | if | then | weight | comment |\n|---|---|---|---|---|"
+    );
+    for (i, r) in rb.rules.iter().enumerate() {
+        let then: Vec<String> = r
+            .then
+            .0
+            .iter()
+            .map(|(o, t)| format!("{o} is {t}"))
+            .collect();
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} |",
+            i + 1,
+            cond_str(&r.condition, true),
+            then.join(", "),
+            r.weight,
+            r.comment.as_deref().unwrap_or("")
+        );
+    }
+    s
+}

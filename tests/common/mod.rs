@@ -1,0 +1,647 @@
+//! Shared helpers of the integration tests: the built FMU shared library loaded through its
+//! C ABI (the way an importer sees it), a recording logger, and a thin wrapper around one
+//! instance.
+//!
+//! The library is found via `HT_FMU_LIB` if set, else next to the test executable
+//! (`target/<profile>/deps/` or `target/<profile>/`), else it is built once with
+//! `cargo build -p hybrid_transmission --lib` (same profile).
+#![allow(dead_code)]
+
+use libloading::Library;
+use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, OnceLock};
+
+pub use hybrid_transmission::fmi::variables::GUID;
+use hybrid_transmission::fmi::variables::{Causality, VarType, VARIABLES};
+
+pub type Component = *mut c_void;
+pub type FmuState = *mut c_void;
+pub type Vr = c_uint;
+pub type Status = c_int;
+
+pub const OK: Status = 0;
+pub const WARNING: Status = 1;
+pub const DISCARD: Status = 2;
+pub const ERROR: Status = 3;
+pub const FATAL: Status = 4;
+
+pub const CO_SIMULATION: c_int = 1;
+pub const MODEL_EXCHANGE: c_int = 0;
+
+// fmi2StatusKind
+pub const DO_STEP_STATUS: c_int = 0;
+pub const PENDING_STATUS: c_int = 1;
+pub const LAST_SUCCESSFUL_TIME: c_int = 2;
+pub const TERMINATED: c_int = 3;
+
+// Value references used by the tests (modelDescription/variables.toml).
+pub const VR_IGNITION: Vr = 1;
+pub const VR_ACCELERATOR: Vr = 2;
+pub const VR_BRAKE: Vr = 3;
+pub const VR_ENGINE_SPEED: Vr = 100;
+pub const VR_MOTOR_SPEED: Vr = 101;
+pub const VR_WHEEL_SPEED: Vr = 102;
+pub const VR_N_SUN: Vr = 200;
+pub const VR_N_RING: Vr = 202;
+pub const VR_K_SUN: Vr = 203;
+pub const VR_ENGINE_J: Vr = 210;
+pub const VR_VEHICLE_J: Vr = 226;
+
+/// The logger as this test suite defines it: NOT variadic.
+///
+/// The standard's `fmi2CallbackLogger` is variadic
+/// (`void (*)(env, instanceName, status, category, message, ...)`); stable Rust cannot define
+/// a variadic function. The FMU always calls it as `logger(env, name, status, category, "%s",
+/// text)`, i.e. with exactly one extra pointer argument. On the x86-64 System V ABI (and on
+/// AArch64 Linux) variadic and fixed arguments of these types are passed in the same integer
+/// registers, so a non-variadic callee with a sixth pointer parameter receives `text` there.
+/// This is an assumption of the test harness only, valid on x86-64 SysV (Linux); the recorder
+/// only dereferences the sixth argument when the format is exactly "%s".
+pub type Logger = unsafe extern "C" fn(
+    *mut c_void,
+    *const c_char,
+    Status,
+    *const c_char,
+    *const c_char,
+    *const c_char,
+);
+
+#[cfg(not(any(
+    all(target_arch = "x86_64", not(target_os = "windows")),
+    all(target_arch = "aarch64", target_os = "linux")
+)))]
+compile_error!("the test logger relies on the x86-64 SysV (or AArch64 Linux) calling convention");
+
+/// `fmi2CallbackFunctions` with our non-variadic logger type (same layout: five pointers).
+#[repr(C)]
+pub struct CallbackFunctions {
+    pub logger: Option<Logger>,
+    pub allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
+    pub step_finished: Option<unsafe extern "C" fn(*mut c_void, Status)>,
+    pub component_environment: *mut c_void,
+}
+
+/// One message the FMU logged.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LogEntry {
+    pub instance: String,
+    pub status: Status,
+    pub category: String,
+    pub message: String,
+}
+
+/// Collects the FMU's messages; reached through `componentEnvironment`.
+#[derive(Default, Debug)]
+pub struct Recorder {
+    entries: Mutex<Vec<LogEntry>>,
+}
+
+impl Recorder {
+    pub fn entries(&self) -> Vec<LogEntry> {
+        self.entries.lock().unwrap().clone()
+    }
+
+    pub fn clear(&self) {
+        self.entries.lock().unwrap().clear();
+    }
+
+    /// All messages as one text, for assertion messages.
+    pub fn dump(&self) -> String {
+        self.entries()
+            .iter()
+            .map(|e| format!("[{} {} {}] {}", e.instance, e.status, e.category, e.message))
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+
+    /// The first message with `status` containing every one of `parts`.
+    pub fn find(&self, status: Status, parts: &[&str]) -> Option<LogEntry> {
+        self.entries()
+            .into_iter()
+            .find(|e| e.status == status && parts.iter().all(|p| e.message.contains(p)))
+    }
+
+    /// Asserts a message with `status` containing all of `parts` was logged; returns it.
+    #[track_caller]
+    pub fn expect(&self, status: Status, parts: &[&str]) -> LogEntry {
+        match self.find(status, parts) {
+            Some(e) => e,
+            None => panic!(
+                "no message with status {status} containing {parts:?}; logged:\n{}",
+                self.dump()
+            ),
+        }
+    }
+}
+
+/// The recording logger (see [`Logger`] for the calling-convention assumption).
+///
+/// # Safety
+/// `env` must be NULL or point to a live [`Recorder`]; the strings NULL or NUL-terminated.
+pub unsafe extern "C" fn record_logger(
+    env: *mut c_void,
+    instance: *const c_char,
+    status: Status,
+    category: *const c_char,
+    message: *const c_char,
+    arg: *const c_char,
+) {
+    // SAFETY: NULL or NUL-terminated per the FMI contract.
+    let s = |p: *const c_char| unsafe {
+        if p.is_null() {
+            "(NULL)".to_string()
+        } else {
+            CStr::from_ptr(p).to_string_lossy().into_owned()
+        }
+    };
+    let format = s(message);
+    // Only a "%s" format is known to carry a string argument.
+    let text = if format == "%s" { s(arg) } else { format };
+    let entry = LogEntry {
+        instance: s(instance),
+        status,
+        category: s(category),
+        message: text,
+    };
+    if env.is_null() {
+        return;
+    }
+    // SAFETY: env is the Recorder the test passed as componentEnvironment.
+    let rec = unsafe { &*(env as *const Recorder) };
+    rec.entries.lock().unwrap().push(entry);
+}
+
+macro_rules! api {
+    ($($field:ident : $sym:literal => $ty:ty;)*) => {
+        /// Typed pointers to all exported fmi2 functions (standard signatures).
+        pub struct Api {
+            _lib: Library,
+            $(pub $field: $ty,)*
+        }
+
+        impl Api {
+            fn load(path: &Path) -> Api {
+                // SAFETY: loading our own cdylib; its initializers are Rust's and harmless.
+                let lib = unsafe { Library::new(path) }
+                    .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
+                $(
+                    // SAFETY: the symbol is an `extern "C"` function with this signature
+                    // (checked against the standard's header by tests/c_abi.rs).
+                    let $field: $ty = unsafe {
+                        *lib.get::<$ty>(concat!($sym, "\0").as_bytes()).unwrap_or_else(|e| {
+                            panic!("{} does not export {}: {e}", path.display(), $sym)
+                        })
+                    };
+                )*
+                Api { _lib: lib, $($field,)* }
+            }
+        }
+    };
+}
+
+api! {
+    get_types_platform: "fmi2GetTypesPlatform" => unsafe extern "C" fn() -> *const c_char;
+    get_version: "fmi2GetVersion" => unsafe extern "C" fn() -> *const c_char;
+    set_debug_logging: "fmi2SetDebugLogging" => unsafe extern "C" fn(Component, c_int, usize, *const *const c_char) -> Status;
+    instantiate: "fmi2Instantiate" => unsafe extern "C" fn(*const c_char, c_int, *const c_char, *const c_char, *const CallbackFunctions, c_int, c_int) -> Component;
+    free_instance: "fmi2FreeInstance" => unsafe extern "C" fn(Component);
+    setup_experiment: "fmi2SetupExperiment" => unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> Status;
+    enter_initialization_mode: "fmi2EnterInitializationMode" => unsafe extern "C" fn(Component) -> Status;
+    exit_initialization_mode: "fmi2ExitInitializationMode" => unsafe extern "C" fn(Component) -> Status;
+    terminate: "fmi2Terminate" => unsafe extern "C" fn(Component) -> Status;
+    reset: "fmi2Reset" => unsafe extern "C" fn(Component) -> Status;
+    get_real: "fmi2GetReal" => unsafe extern "C" fn(Component, *const Vr, usize, *mut f64) -> Status;
+    get_integer: "fmi2GetInteger" => unsafe extern "C" fn(Component, *const Vr, usize, *mut c_int) -> Status;
+    get_boolean: "fmi2GetBoolean" => unsafe extern "C" fn(Component, *const Vr, usize, *mut c_int) -> Status;
+    get_string: "fmi2GetString" => unsafe extern "C" fn(Component, *const Vr, usize, *mut *const c_char) -> Status;
+    set_real: "fmi2SetReal" => unsafe extern "C" fn(Component, *const Vr, usize, *const f64) -> Status;
+    set_integer: "fmi2SetInteger" => unsafe extern "C" fn(Component, *const Vr, usize, *const c_int) -> Status;
+    set_boolean: "fmi2SetBoolean" => unsafe extern "C" fn(Component, *const Vr, usize, *const c_int) -> Status;
+    set_string: "fmi2SetString" => unsafe extern "C" fn(Component, *const Vr, usize, *const *const c_char) -> Status;
+    get_fmu_state: "fmi2GetFMUstate" => unsafe extern "C" fn(Component, *mut FmuState) -> Status;
+    set_fmu_state: "fmi2SetFMUstate" => unsafe extern "C" fn(Component, FmuState) -> Status;
+    free_fmu_state: "fmi2FreeFMUstate" => unsafe extern "C" fn(Component, *mut FmuState) -> Status;
+    serialized_fmu_state_size: "fmi2SerializedFMUstateSize" => unsafe extern "C" fn(Component, FmuState, *mut usize) -> Status;
+    serialize_fmu_state: "fmi2SerializeFMUstate" => unsafe extern "C" fn(Component, FmuState, *mut c_char, usize) -> Status;
+    deserialize_fmu_state: "fmi2DeSerializeFMUstate" => unsafe extern "C" fn(Component, *const c_char, usize, *mut FmuState) -> Status;
+    get_directional_derivative: "fmi2GetDirectionalDerivative" => unsafe extern "C" fn(Component, *const Vr, usize, *const Vr, usize, *const f64, *mut f64) -> Status;
+    set_real_input_derivatives: "fmi2SetRealInputDerivatives" => unsafe extern "C" fn(Component, *const Vr, usize, *const c_int, *const f64) -> Status;
+    get_real_output_derivatives: "fmi2GetRealOutputDerivatives" => unsafe extern "C" fn(Component, *const Vr, usize, *const c_int, *mut f64) -> Status;
+    do_step: "fmi2DoStep" => unsafe extern "C" fn(Component, f64, f64, c_int) -> Status;
+    cancel_step: "fmi2CancelStep" => unsafe extern "C" fn(Component) -> Status;
+    get_status: "fmi2GetStatus" => unsafe extern "C" fn(Component, c_int, *mut Status) -> Status;
+    get_real_status: "fmi2GetRealStatus" => unsafe extern "C" fn(Component, c_int, *mut f64) -> Status;
+    get_integer_status: "fmi2GetIntegerStatus" => unsafe extern "C" fn(Component, c_int, *mut c_int) -> Status;
+    get_boolean_status: "fmi2GetBooleanStatus" => unsafe extern "C" fn(Component, c_int, *mut c_int) -> Status;
+    get_string_status: "fmi2GetStringStatus" => unsafe extern "C" fn(Component, c_int, *mut *const c_char) -> Status;
+}
+
+pub fn repo_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+const LIB_NAME: &str = "libhybrid_transmission.so";
+
+/// Path of the FMU's shared library (see the module documentation).
+pub fn library_path() -> PathBuf {
+    static PATH: OnceLock<PathBuf> = OnceLock::new();
+    PATH.get_or_init(|| {
+        if let Some(p) = std::env::var_os("HT_FMU_LIB") {
+            let p = PathBuf::from(p);
+            assert!(p.is_file(), "HT_FMU_LIB={} is not a file", p.display());
+            return p;
+        }
+        let exe = std::env::current_exe().expect("current_exe");
+        let deps = exe.parent().expect("test executable has a directory");
+        let profile_dir = deps.parent().expect("deps/ has a parent");
+        for candidate in [deps.join(LIB_NAME), profile_dir.join(LIB_NAME)] {
+            if candidate.is_file() {
+                return candidate;
+            }
+        }
+        // Not built alongside the test: build it once with the same profile and target dir.
+        let profile = profile_dir
+            .file_name()
+            .and_then(|s| s.to_str())
+            .unwrap_or("debug")
+            .to_string();
+        let target_dir = profile_dir.parent().expect("target dir");
+        let mut cmd = std::process::Command::new(env!("CARGO"));
+        cmd.args(["build", "-p", "hybrid_transmission", "--lib"])
+            .arg("--target-dir")
+            .arg(target_dir)
+            .current_dir(repo_root());
+        if profile == "release" {
+            cmd.arg("--release");
+        } else if profile != "debug" {
+            cmd.args(["--profile", &profile]);
+        }
+        let status = cmd.status().expect("run cargo build");
+        assert!(
+            status.success(),
+            "cargo build -p hybrid_transmission --lib failed"
+        );
+        let built = profile_dir.join(LIB_NAME);
+        assert!(
+            built.is_file(),
+            "{} not found after cargo build",
+            built.display()
+        );
+        built
+    })
+    .clone()
+}
+
+/// The loaded library (loaded once per test process).
+pub fn api() -> &'static Api {
+    static API: OnceLock<Api> = OnceLock::new();
+    API.get_or_init(|| Api::load(&library_path()))
+}
+
+/// Percent-encodes a path for a file URI (keeps unreserved characters and '/').
+pub fn percent_encode_path(p: &Path) -> String {
+    let mut out = String::new();
+    for &b in p.to_str().expect("UTF-8 path").as_bytes() {
+        if b.is_ascii_alphanumeric() || b"-._~/".contains(&b) {
+            out.push(b as char);
+        } else {
+            out.push_str(&format!("%{b:02X}"));
+        }
+    }
+    out
+}
+
+/// `file:///…/resources` of the repository.
+pub fn resources_uri() -> String {
+    format!(
+        "file://{}",
+        percent_encode_path(&repo_root().join("resources"))
+    )
+}
+
+/// A fresh, empty temporary directory (no external crate: pid + counter + name).
+pub fn temp_dir(name: &str) -> PathBuf {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static N: AtomicUsize = AtomicUsize::new(0);
+    let n = N.fetch_add(1, Ordering::SeqCst);
+    let dir = std::env::temp_dir()
+        .join(format!("ht-tests-{}-{n}", std::process::id()))
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("create temp dir");
+    dir
+}
+
+/// How to instantiate.
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub name: Option<String>,
+    pub fmu_type: c_int,
+    pub guid: Option<String>,
+    pub resources: Option<String>,
+    pub logging_on: bool,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options {
+            name: Some("fmu".into()),
+            fmu_type: CO_SIMULATION,
+            guid: Some(GUID.to_string()),
+            resources: Some(resources_uri()),
+            logging_on: true,
+        }
+    }
+}
+
+/// One FMU instance with its recorder; freed on drop.
+pub struct Fmu {
+    pub c: Component,
+    pub log: Box<Recorder>,
+    pub api: &'static Api,
+}
+
+/// Calls `fmi2Instantiate`; returns the component (possibly NULL) and the recorder.
+pub fn instantiate_raw(opts: &Options) -> (Component, Box<Recorder>) {
+    let api = api();
+    let log = Box::<Recorder>::default();
+    let callbacks = CallbackFunctions {
+        logger: Some(record_logger),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: &*log as *const Recorder as *mut c_void,
+    };
+    let name = opts.name.as_deref().map(|s| CString::new(s).unwrap());
+    let guid = opts.guid.as_deref().map(|s| CString::new(s).unwrap());
+    let res = opts.resources.as_deref().map(|s| CString::new(s).unwrap());
+    let ptr = |s: &Option<CString>| s.as_ref().map_or(std::ptr::null(), |s| s.as_ptr());
+    // SAFETY: valid strings and callbacks for the duration of the call; the recorder (boxed)
+    // outlives the instance because `Fmu` frees the instance before dropping it.
+    let c = unsafe {
+        (api.instantiate)(
+            ptr(&name),
+            opts.fmu_type,
+            ptr(&guid),
+            ptr(&res),
+            &callbacks,
+            0,
+            opts.logging_on as c_int,
+        )
+    };
+    (c, log)
+}
+
+impl Fmu {
+    /// Instantiates with the default options; panics on NULL.
+    pub fn new(name: &str) -> Fmu {
+        Fmu::with(&Options {
+            name: Some(name.into()),
+            ..Options::default()
+        })
+    }
+
+    #[track_caller]
+    pub fn with(opts: &Options) -> Fmu {
+        let (c, log) = instantiate_raw(opts);
+        assert!(
+            !c.is_null(),
+            "fmi2Instantiate returned NULL:\n{}",
+            log.dump()
+        );
+        Fmu { c, log, api: api() }
+    }
+
+    /// Instantiated and initialized (start 0, optional stop time), in StepComplete.
+    #[track_caller]
+    pub fn initialized(name: &str, stop: Option<f64>) -> Fmu {
+        let f = Fmu::new(name);
+        f.init(0.0, stop);
+        f
+    }
+
+    #[track_caller]
+    pub fn init(&self, start: f64, stop: Option<f64>) {
+        assert_eq!(self.setup(start, stop), OK, "{}", self.log.dump());
+        assert_eq!(self.enter_init(), OK, "{}", self.log.dump());
+        assert_eq!(self.exit_init(), OK, "{}", self.log.dump());
+    }
+
+    pub fn setup(&self, start: f64, stop: Option<f64>) -> Status {
+        // SAFETY: live component.
+        unsafe {
+            (self.api.setup_experiment)(
+                self.c,
+                0,
+                0.0,
+                start,
+                stop.is_some() as c_int,
+                stop.unwrap_or(0.0),
+            )
+        }
+    }
+
+    pub fn enter_init(&self) -> Status {
+        // SAFETY: live component.
+        unsafe { (self.api.enter_initialization_mode)(self.c) }
+    }
+
+    pub fn exit_init(&self) -> Status {
+        // SAFETY: live component.
+        unsafe { (self.api.exit_initialization_mode)(self.c) }
+    }
+
+    pub fn terminate(&self) -> Status {
+        // SAFETY: live component.
+        unsafe { (self.api.terminate)(self.c) }
+    }
+
+    pub fn reset(&self) -> Status {
+        // SAFETY: live component.
+        unsafe { (self.api.reset)(self.c) }
+    }
+
+    pub fn do_step(&self, t: f64, h: f64) -> Status {
+        // SAFETY: live component.
+        unsafe { (self.api.do_step)(self.c, t, h, 1) }
+    }
+
+    pub fn set_reals(&self, vrs: &[Vr], values: &[f64]) -> Status {
+        assert_eq!(vrs.len(), values.len());
+        // SAFETY: arrays of vrs.len() elements.
+        unsafe { (self.api.set_real)(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+
+    pub fn set_real(&self, vr: Vr, value: f64) -> Status {
+        self.set_reals(&[vr], &[value])
+    }
+
+    pub fn set_integer(&self, vr: Vr, value: c_int) -> Status {
+        // SAFETY: arrays of one element.
+        unsafe { (self.api.set_integer)(self.c, &vr, 1, &value) }
+    }
+
+    pub fn set_boolean(&self, vr: Vr, value: bool) -> Status {
+        let v = value as c_int;
+        // SAFETY: arrays of one element.
+        unsafe { (self.api.set_boolean)(self.c, &vr, 1, &v) }
+    }
+
+    pub fn get_reals(&self, vrs: &[Vr]) -> (Status, Vec<f64>) {
+        let mut out = vec![f64::NAN; vrs.len()];
+        // SAFETY: arrays of vrs.len() elements.
+        let s = unsafe { (self.api.get_real)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        (s, out)
+    }
+
+    /// One Real; asserts fmi2OK.
+    #[track_caller]
+    pub fn real(&self, vr: Vr) -> f64 {
+        let (s, v) = self.get_reals(&[vr]);
+        assert_eq!(s, OK, "fmi2GetReal({vr}):\n{}", self.log.dump());
+        v[0]
+    }
+
+    pub fn get_integer(&self, vr: Vr) -> (Status, c_int) {
+        let mut v = -12345;
+        // SAFETY: arrays of one element.
+        let s = unsafe { (self.api.get_integer)(self.c, &vr, 1, &mut v) };
+        (s, v)
+    }
+
+    pub fn get_boolean(&self, vr: Vr) -> (Status, c_int) {
+        let mut v = -12345;
+        // SAFETY: arrays of one element.
+        let s = unsafe { (self.api.get_boolean)(self.c, &vr, 1, &mut v) };
+        (s, v)
+    }
+
+    pub fn get_state(&self, state: &mut FmuState) -> Status {
+        // SAFETY: live component; `state` is NULL or a state of this FMU.
+        unsafe { (self.api.get_fmu_state)(self.c, state) }
+    }
+
+    pub fn set_state(&self, state: FmuState) -> Status {
+        // SAFETY: live component; `state` from this FMU.
+        unsafe { (self.api.set_fmu_state)(self.c, state) }
+    }
+
+    pub fn free_state(&self, state: &mut FmuState) -> Status {
+        // SAFETY: live component; `state` NULL or from this FMU.
+        unsafe { (self.api.free_fmu_state)(self.c, state) }
+    }
+
+    /// Serializes a state: size query, then the bytes. Asserts fmi2OK.
+    #[track_caller]
+    pub fn serialize(&self, state: FmuState) -> Vec<u8> {
+        let mut size = 0usize;
+        // SAFETY: live component and state; `size` writable.
+        let s = unsafe { (self.api.serialized_fmu_state_size)(self.c, state, &mut size) };
+        assert_eq!(s, OK, "fmi2SerializedFMUstateSize:\n{}", self.log.dump());
+        let mut bytes = vec![0u8; size];
+        // SAFETY: `bytes` holds `size` writable bytes.
+        let s = unsafe {
+            (self.api.serialize_fmu_state)(self.c, state, bytes.as_mut_ptr() as *mut c_char, size)
+        };
+        assert_eq!(s, OK, "fmi2SerializeFMUstate:\n{}", self.log.dump());
+        bytes
+    }
+
+    pub fn deserialize(&self, bytes: &[u8], state: &mut FmuState) -> Status {
+        // SAFETY: `bytes` readable; `state` NULL or from this FMU.
+        unsafe {
+            (self.api.deserialize_fmu_state)(
+                self.c,
+                bytes.as_ptr() as *const c_char,
+                bytes.len(),
+                state,
+            )
+        }
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        // SAFETY: the component is live and not used after this.
+        unsafe { (self.api.free_instance)(self.c) }
+    }
+}
+
+/// Value references of every Real output, in table order.
+pub fn real_outputs() -> Vec<Vr> {
+    VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+        .map(|v| v.vr)
+        .collect()
+}
+
+/// A pedal profile: (accelerator, brake) to hold over the step starting at step `k`.
+pub type Profile = fn(usize) -> (f64, f64);
+
+/// The reference profile (inputs change every 0.1 s = 10 steps of 0.01 s): accelerator
+/// ramps 0 → 0.6 over 1…3 s, held, released at 7 s where the brake is pressed (0.7).
+pub fn reference_profile(k: usize) -> (f64, f64) {
+    let j = k / 10; // tenths of a second
+    if j >= 70 {
+        (0.0, 0.7)
+    } else if j >= 30 {
+        (0.6, 0.0)
+    } else if j >= 10 {
+        (0.6 * (j - 10) as f64 / 20.0, 0.0)
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+pub const H: f64 = 0.01;
+
+pub fn time_of(k: usize) -> f64 {
+    k as f64 * H
+}
+
+/// Runs steps `from..to` (each of H) with `profile`, returning the Real outputs after each
+/// step as bit patterns. Asserts every call returns fmi2OK.
+#[track_caller]
+pub fn run(fmu: &Fmu, profile: Profile, from: usize, to: usize) -> Vec<Vec<u64>> {
+    let outs = real_outputs();
+    let mut rows = Vec::with_capacity(to - from);
+    for k in from..to {
+        let (acc, brake) = profile(k);
+        let s = fmu.set_reals(&[VR_ACCELERATOR, VR_BRAKE], &[acc, brake]);
+        assert_eq!(s, OK, "SetReal at step {k}:\n{}", fmu.log.dump());
+        let s = fmu.do_step(time_of(k), H);
+        assert_eq!(s, OK, "DoStep at step {k}:\n{}", fmu.log.dump());
+        rows.push(bits(&fmu.get_reals(&outs)));
+    }
+    rows
+}
+
+/// The Real outputs now, as bit patterns (asserting fmi2OK).
+#[track_caller]
+pub fn bits(r: &(Status, Vec<f64>)) -> Vec<u64> {
+    assert_eq!(r.0, OK, "fmi2GetReal of the outputs");
+    r.1.iter().map(|x| x.to_bits()).collect()
+}
+
+/// Asserts two runs are identical bit for bit, naming the first difference.
+#[track_caller]
+pub fn assert_same_run(what: &str, expected: &[Vec<u64>], got: &[Vec<u64>], first_step: usize) {
+    assert_eq!(expected.len(), got.len(), "{what}: different lengths");
+    let outs = real_outputs();
+    for (i, (e, g)) in expected.iter().zip(got).enumerate() {
+        if e != g {
+            let j = e.iter().zip(g).position(|(a, b)| a != b).unwrap();
+            panic!(
+                "{what}: step {} (t = {}): output vr {} differs: {} vs {}",
+                first_step + i,
+                time_of(first_step + i + 1),
+                outs[j],
+                f64::from_bits(e[j]),
+                f64::from_bits(g[j])
+            );
+        }
+    }
+}

@@ -1,0 +1,229 @@
+//! FMU state: Get/Set, Serialize/DeSerialize (into a fresh instance), Reset, Free — the
+//! continued run must equal the uninterrupted one bit for bit.
+
+mod common;
+use common::*;
+
+const STEPS: usize = 1000; // 0 → 10 s
+const SNAP: usize = 500; // snapshot at 5 s (after 500 steps)
+
+/// The uninterrupted reference run 0 → 10 s, plus the outputs at 5 s.
+fn reference() -> Vec<Vec<u64>> {
+    let fmu = Fmu::initialized("reference", Some(10.0));
+    let rows = run(&fmu, reference_profile, 0, STEPS);
+    // Sanity: the profile makes the vehicle move and the brake slows it down.
+    let w = |k: usize| {
+        f64::from_bits(
+            rows[k][real_outputs()
+                .iter()
+                .position(|&v| v == VR_WHEEL_SPEED)
+                .unwrap()],
+        )
+    };
+    assert!(
+        w(650) > 0.1,
+        "the vehicle should move at 6.5 s, wheel_speed = {}",
+        w(650)
+    );
+    assert!(
+        w(999) < w(699),
+        "braking from 7 s should slow the vehicle: {} vs {}",
+        w(999),
+        w(699)
+    );
+    rows
+}
+
+#[test]
+fn get_set_fmu_state_replays_bit_for_bit() {
+    let expected = reference();
+    let fmu = Fmu::initialized("getset", Some(10.0));
+    let first = run(&fmu, reference_profile, 0, SNAP);
+    assert_same_run("first half", &expected[..SNAP], &first, 0);
+
+    let mut state: FmuState = std::ptr::null_mut();
+    assert_eq!(fmu.get_state(&mut state), OK, "{}", fmu.log.dump());
+    assert!(!state.is_null());
+    // Go on to the end, then roll back to 5 s and replay.
+    let rest = run(&fmu, reference_profile, SNAP, STEPS);
+    assert_same_run("second half (first pass)", &expected[SNAP..], &rest, SNAP);
+
+    assert_eq!(fmu.set_state(state), OK, "{}", fmu.log.dump());
+    let at_snap = bits(&fmu.get_reals(&real_outputs()));
+    assert_same_run(
+        "outputs right after SetFMUstate",
+        &expected[SNAP - 1..SNAP],
+        &[at_snap],
+        SNAP - 1,
+    );
+    let replay = run(&fmu, reference_profile, SNAP, STEPS);
+    assert_same_run(
+        "replay from GetFMUstate at 5 s",
+        &expected[SNAP..],
+        &replay,
+        SNAP,
+    );
+
+    // A second replay from the same state gives the same again (the state was not consumed).
+    assert_eq!(fmu.set_state(state), OK);
+    let replay2 = run(&fmu, reference_profile, SNAP, STEPS);
+    assert_same_run("second replay", &expected[SNAP..], &replay2, SNAP);
+
+    assert_eq!(fmu.free_state(&mut state), OK);
+    assert!(
+        state.is_null(),
+        "fmi2FreeFMUstate must set the pointer to NULL"
+    );
+    // Freeing a NULL state is harmless.
+    assert_eq!(fmu.free_state(&mut state), OK);
+}
+
+#[test]
+fn get_fmu_state_reuses_the_given_state() {
+    let expected = reference();
+    let fmu = Fmu::initialized("reuse", Some(10.0));
+    run(&fmu, reference_profile, 0, 100);
+    let mut state: FmuState = std::ptr::null_mut();
+    assert_eq!(fmu.get_state(&mut state), OK);
+    let first_ptr = state;
+    run(&fmu, reference_profile, 100, SNAP);
+    // Reuse: the same allocation now holds the 5 s state.
+    assert_eq!(fmu.get_state(&mut state), OK, "{}", fmu.log.dump());
+    assert_eq!(
+        state, first_ptr,
+        "fmi2GetFMUstate should reuse the state it is given"
+    );
+    run(&fmu, reference_profile, SNAP, STEPS);
+    assert_eq!(fmu.set_state(state), OK);
+    let replay = run(&fmu, reference_profile, SNAP, STEPS);
+    assert_same_run(
+        "replay from a reused state",
+        &expected[SNAP..],
+        &replay,
+        SNAP,
+    );
+    assert_eq!(fmu.free_state(&mut state), OK);
+    assert!(state.is_null());
+}
+
+#[test]
+fn serialized_state_continues_in_a_fresh_instance() {
+    let expected = reference();
+    let bytes = {
+        let fmu = Fmu::initialized("source", Some(10.0));
+        run(&fmu, reference_profile, 0, SNAP);
+        let mut state: FmuState = std::ptr::null_mut();
+        assert_eq!(fmu.get_state(&mut state), OK);
+        let bytes = fmu.serialize(state);
+        assert!(
+            bytes.starts_with(b"HTFMUST\0"),
+            "serialized state has the documented magic"
+        );
+        // Serializing twice gives the same bytes.
+        assert_eq!(fmu.serialize(state), bytes);
+        assert_eq!(fmu.free_state(&mut state), OK);
+        bytes
+        // the source instance is freed here: nothing of it survives but the bytes
+    };
+
+    let fresh = Fmu::new("fresh");
+    assert_eq!(fresh.setup(0.0, Some(10.0)), OK);
+    assert_eq!(fresh.enter_init(), OK);
+    assert_eq!(fresh.exit_init(), OK);
+    let mut state: FmuState = std::ptr::null_mut();
+    assert_eq!(
+        fresh.deserialize(&bytes, &mut state),
+        OK,
+        "{}",
+        fresh.log.dump()
+    );
+    assert!(!state.is_null());
+    assert_eq!(fresh.set_state(state), OK, "{}", fresh.log.dump());
+    let mut t = f64::NAN;
+    // SAFETY: live component, writable f64.
+    let s = unsafe { (fresh.api.get_real_status)(fresh.c, LAST_SUCCESSFUL_TIME, &mut t) };
+    assert_eq!(s, OK);
+    assert_eq!(t, 5.0, "the restored instance is at t = 5 s");
+
+    let at_snap = bits(&fresh.get_reals(&real_outputs()));
+    assert_same_run(
+        "outputs right after SetFMUstate of a deserialized state",
+        &expected[SNAP - 1..SNAP],
+        &[at_snap],
+        SNAP - 1,
+    );
+    let replay = run(&fresh, reference_profile, SNAP, STEPS);
+    assert_same_run(
+        "replay in a fresh instance from serialized bytes",
+        &expected[SNAP..],
+        &replay,
+        SNAP,
+    );
+
+    // The deserialized state re-serializes to the same bytes.
+    assert_eq!(fresh.serialize(state), bytes);
+    assert_eq!(fresh.free_state(&mut state), OK);
+    assert!(state.is_null());
+}
+
+#[test]
+fn deserialized_state_without_output_readback_continues_identically() {
+    // Same as above but only compares after stepping (separates "outputs are not part of the
+    // serialized state" from "the continuation differs").
+    let expected = reference();
+    let src = Fmu::initialized("source2", Some(10.0));
+    run(&src, reference_profile, 0, SNAP);
+    let mut state: FmuState = std::ptr::null_mut();
+    assert_eq!(src.get_state(&mut state), OK);
+    let bytes = src.serialize(state);
+    assert_eq!(src.free_state(&mut state), OK);
+    drop(src);
+
+    let fresh = Fmu::initialized("fresh2", Some(10.0));
+    let mut state: FmuState = std::ptr::null_mut();
+    assert_eq!(
+        fresh.deserialize(&bytes, &mut state),
+        OK,
+        "{}",
+        fresh.log.dump()
+    );
+    assert_eq!(fresh.set_state(state), OK, "{}", fresh.log.dump());
+    let replay = run(&fresh, reference_profile, SNAP, STEPS);
+    assert_same_run(
+        "replay after deserialization",
+        &expected[SNAP..],
+        &replay,
+        SNAP,
+    );
+    assert_eq!(fresh.free_state(&mut state), OK);
+}
+
+#[test]
+fn reset_then_rerun_gives_the_first_run_again() {
+    let expected = reference();
+    let fmu = Fmu::initialized("reset", Some(10.0));
+    let first = run(&fmu, reference_profile, 0, STEPS);
+    assert_same_run("first run", &expected, &first, 0);
+    assert_eq!(fmu.terminate(), OK);
+    assert_eq!(fmu.reset(), OK, "{}", fmu.log.dump());
+    fmu.init(0.0, Some(10.0));
+    let second = run(&fmu, reference_profile, 0, STEPS);
+    assert_same_run("run after fmi2Reset", &expected, &second, 0);
+
+    // Reset in the middle of a run that used a different parameter: parameters go back to
+    // their start values, the model to t = 0.
+    assert_eq!(fmu.reset(), OK);
+    assert_eq!(fmu.setup(0.0, Some(10.0)), OK);
+    assert_eq!(fmu.set_real(VR_VEHICLE_J, 2.0), OK);
+    assert_eq!(fmu.enter_init(), OK);
+    assert_eq!(fmu.exit_init(), OK);
+    let heavy = run(&fmu, reference_profile, 0, 400);
+    assert_ne!(
+        heavy[399], expected[399],
+        "vehicle.J = 2 should change the run"
+    );
+    assert_eq!(fmu.reset(), OK, "{}", fmu.log.dump());
+    fmu.init(0.0, Some(10.0));
+    let third = run(&fmu, reference_profile, 0, STEPS);
+    assert_same_run("run after a mid-run fmi2Reset", &expected, &third, 0);
+}

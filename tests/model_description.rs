@@ -1,0 +1,309 @@
+//! The generated modelDescription.xml: structure the importers (fmpy in particular) check,
+//! and agreement with the binary (GUID, value-reference table, log categories).
+
+mod common;
+use common::*;
+use hybrid_transmission::fmi::variables::{Causality, VarType, LOG_CATEGORIES, VARIABLES};
+use hybrid_transmission::MODEL_DESCRIPTION_XML as XML;
+use roxmltree::{Document, Node};
+use std::collections::{BTreeSet, HashSet};
+
+fn doc() -> Document<'static> {
+    Document::parse(XML).unwrap_or_else(|e| panic!("modelDescription.xml does not parse: {e}"))
+}
+
+fn child<'a, 'i>(n: Node<'a, 'i>, name: &str) -> Node<'a, 'i> {
+    n.children()
+        .find(|c| c.has_tag_name(name))
+        .unwrap_or_else(|| panic!("<{}> has no <{name}>", n.tag_name().name()))
+}
+
+fn elements<'a, 'i>(n: Node<'a, 'i>, name: &'a str) -> impl Iterator<Item = Node<'a, 'i>> + 'a {
+    n.children().filter(move |c| c.has_tag_name(name))
+}
+
+/// The type element (Real/Integer/Boolean/Enumeration/String) of a ScalarVariable.
+fn type_element<'a, 'i>(sv: Node<'a, 'i>) -> Node<'a, 'i> {
+    sv.children()
+        .find(|c| c.is_element())
+        .unwrap_or_else(|| panic!("{:?} has no type element", sv.attribute("name")))
+}
+
+fn variables() -> Vec<(usize, Node<'static, 'static>)> {
+    static DOC: std::sync::OnceLock<Document<'static>> = std::sync::OnceLock::new();
+    let d = DOC.get_or_init(doc);
+    let mv = child(d.root_element(), "ModelVariables");
+    elements(mv, "ScalarVariable")
+        .enumerate()
+        .map(|(i, n)| (i + 1, n))
+        .collect()
+}
+
+fn unknown_indices(section: &str) -> Vec<usize> {
+    let d = doc();
+    let ms = child(d.root_element(), "ModelStructure");
+    let s = child(ms, section);
+    elements(s, "Unknown")
+        .map(|u| {
+            u.attribute("index")
+                .expect("Unknown has an index")
+                .parse()
+                .expect("integer index")
+        })
+        .collect()
+}
+
+#[test]
+fn root_attributes() {
+    let d = doc();
+    let root = d.root_element();
+    assert_eq!(root.tag_name().name(), "fmiModelDescription");
+    assert_eq!(root.attribute("fmiVersion"), Some("2.0"));
+    assert_eq!(
+        root.attribute("guid"),
+        Some(GUID),
+        "XML guid differs from the binary's GUID"
+    );
+    assert_eq!(root.attribute("modelName"), Some("HybridTransmission"));
+    assert_eq!(root.attribute("numberOfEventIndicators"), Some("0"));
+    // xs:dateTime, e.g. 2024-05-01T12:00:00Z.
+    let date = root
+        .attribute("generationDateAndTime")
+        .expect("generationDateAndTime");
+    let b = date.as_bytes();
+    let digits = |r: std::ops::Range<usize>| b[r].iter().all(u8::is_ascii_digit);
+    assert!(
+        b.len() == 20
+            && digits(0..4)
+            && b[4] == b'-'
+            && digits(5..7)
+            && b[7] == b'-'
+            && digits(8..10)
+            && b[10] == b'T'
+            && digits(11..13)
+            && b[13] == b':'
+            && digits(14..16)
+            && b[16] == b':'
+            && digits(17..19)
+            && b[19] == b'Z',
+        "generationDateAndTime {date:?} is not an xs:dateTime"
+    );
+    assert!(
+        root.children().all(|c| !c.has_tag_name("ModelExchange")),
+        "a CS-only FMU"
+    );
+
+    let cs = child(root, "CoSimulation");
+    assert_eq!(cs.attribute("modelIdentifier"), Some("HybridTransmission"));
+    assert_eq!(cs.attribute("canGetAndSetFMUstate"), Some("true"));
+    assert_eq!(cs.attribute("canSerializeFMUstate"), Some("true"));
+    assert_eq!(cs.attribute("providesDirectionalDerivative"), Some("false"));
+    assert_eq!(
+        cs.attribute("canBeInstantiatedOnlyOncePerProcess"),
+        Some("false")
+    );
+
+    let de = child(root, "DefaultExperiment");
+    for a in ["startTime", "stopTime", "stepSize"] {
+        let v: f64 = de.attribute(a).unwrap().parse().unwrap();
+        assert!(v.is_finite(), "{a}");
+    }
+}
+
+#[test]
+fn every_variable_is_described_and_inputs_and_parameters_have_starts() {
+    let vars = variables();
+    assert!(!vars.is_empty());
+    let mut names = HashSet::new();
+    let mut vrs = HashSet::new();
+    for (i, sv) in &vars {
+        let name = sv
+            .attribute("name")
+            .unwrap_or_else(|| panic!("variable {i} has no name"));
+        assert!(names.insert(name), "duplicate name {name}");
+        let desc = sv.attribute("description").unwrap_or("");
+        assert!(!desc.trim().is_empty(), "{name} has no description");
+        let causality = sv.attribute("causality").unwrap_or("local");
+        let ty = type_element(*sv);
+        let vr: u32 = sv.attribute("valueReference").unwrap().parse().unwrap();
+        // Value references are unique per base type (and here globally).
+        assert!(vrs.insert(vr), "duplicate valueReference {vr} ({name})");
+        let start = ty.attribute("start");
+        match causality {
+            "input" | "parameter" => assert!(start.is_some(), "{name} ({causality}) has no start"),
+            "output" | "calculatedParameter" => {
+                assert!(
+                    start.is_none(),
+                    "{name} ({causality}, initial calculated) must not have a start"
+                )
+            }
+            other => panic!("{name}: unexpected causality {other}"),
+        }
+        if ty.tag_name().name() == "Enumeration" {
+            let dt = ty
+                .attribute("declaredType")
+                .expect("Enumeration needs a declaredType");
+            assert!(
+                XML.contains(&format!(r#"<SimpleType name="{dt}""#)),
+                "{name}: declaredType {dt} is not defined"
+            );
+        }
+        if let Some(u) = ty.attribute("unit") {
+            assert!(
+                XML.contains(&format!(r#"<Unit name="{u}">"#)),
+                "{name}: unit {u} not defined"
+            );
+        }
+        if ty.tag_name().name() != "Real" {
+            assert_ne!(
+                sv.attribute("variability"),
+                Some("continuous"),
+                "{name}: only Reals are continuous"
+            );
+        }
+    }
+}
+
+#[test]
+fn xml_and_binary_variable_tables_agree() {
+    let vars = variables();
+    assert_eq!(vars.len(), VARIABLES.len());
+    for (_, sv) in &vars {
+        let name = sv.attribute("name").unwrap();
+        let vr: u32 = sv.attribute("valueReference").unwrap().parse().unwrap();
+        let def = VARIABLES
+            .iter()
+            .find(|v| v.vr == vr)
+            .unwrap_or_else(|| panic!("{name}: vr {vr} unknown to the binary"));
+        assert_eq!(def.name, name, "vr {vr}");
+        let causality = match def.causality {
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+        };
+        assert_eq!(sv.attribute("causality"), Some(causality), "{name}");
+        let ty = type_element(*sv).tag_name().name();
+        let expected = match def.ty {
+            VarType::Real => &["Real"][..],
+            VarType::Integer => &["Integer", "Enumeration"][..],
+            VarType::Boolean => &["Boolean"][..],
+        };
+        assert!(
+            expected.contains(&ty),
+            "{name}: XML type {ty}, binary {:?}",
+            def.ty
+        );
+    }
+    // Names the tests use.
+    let by_vr = |vr: u32| VARIABLES.iter().find(|v| v.vr == vr).unwrap().name;
+    assert_eq!(by_vr(VR_ACCELERATOR), "accelerator");
+    assert_eq!(by_vr(VR_BRAKE), "brake");
+    assert_eq!(by_vr(VR_ENGINE_SPEED), "engine_speed");
+    assert_eq!(by_vr(VR_MOTOR_SPEED), "motor_speed");
+    assert_eq!(by_vr(VR_WHEEL_SPEED), "wheel_speed");
+    assert_eq!(by_vr(VR_ENGINE_J), "engine.J");
+}
+
+#[test]
+fn model_structure_outputs_and_initial_unknowns() {
+    let vars = variables();
+    let of = |wanted: &[&str]| -> Vec<usize> {
+        vars.iter()
+            .filter(|(_, sv)| wanted.contains(&sv.attribute("causality").unwrap_or("")))
+            .map(|(i, _)| *i)
+            .collect()
+    };
+    let outputs = of(&["output"]);
+    assert!(!outputs.is_empty());
+    assert_eq!(
+        unknown_indices("Outputs"),
+        outputs,
+        "ModelStructure/Outputs"
+    );
+    let initial = of(&["output", "calculatedParameter"]);
+    assert!(
+        initial.len() > outputs.len(),
+        "there are calculated parameters"
+    );
+    assert_eq!(
+        unknown_indices("InitialUnknowns"),
+        initial,
+        "ModelStructure/InitialUnknowns"
+    );
+    // No continuous states in a CS-only FMU without derivatives.
+    let d = doc();
+    let ms = child(d.root_element(), "ModelStructure");
+    assert!(ms.children().all(|c| !c.has_tag_name("Derivatives")));
+}
+
+#[test]
+fn log_categories_match_the_binary() {
+    let d = doc();
+    let lc = child(d.root_element(), "LogCategories");
+    let xml: Vec<&str> = elements(lc, "Category")
+        .map(|c| c.attribute("name").unwrap())
+        .collect();
+    assert_eq!(xml, LOG_CATEGORIES);
+    for c in elements(lc, "Category") {
+        assert!(c.attribute("description").is_some_and(|d| !d.is_empty()));
+    }
+}
+
+#[test]
+fn guid_from_the_xml_instantiates() {
+    let d = doc();
+    let guid = d.root_element().attribute("guid").unwrap().to_string();
+    let fmu = Fmu::with(&Options {
+        guid: Some(guid),
+        ..Options::default()
+    });
+    fmu.init(0.0, None);
+    assert_eq!(fmu.do_step(0.0, 0.1), OK);
+}
+
+/// The GUID is a hash of the description itself (date excluded), so any change to the
+/// variable table (which the XML is generated from) changes it.
+#[test]
+fn guid_is_a_hash_of_the_description() {
+    use sha2::{Digest, Sha256};
+    let d = doc();
+    let date = d.root_element().attribute("generationDateAndTime").unwrap();
+    let body = XML
+        .replacen(&format!(r#"guid="{GUID}""#), r#"guid="@GUID@""#, 1)
+        .replacen(
+            &format!(r#"generationDateAndTime="{date}""#),
+            r#"generationDateAndTime="@DATE@""#,
+            1,
+        );
+    let guid_of = |text: &str| {
+        let h = Sha256::digest(text.as_bytes());
+        let hex: String = h.iter().map(|b| format!("{b:02x}")).collect();
+        format!(
+            "{{{}-{}-{}-{}-{}}}",
+            &hex[0..8],
+            &hex[8..12],
+            &hex[12..16],
+            &hex[16..20],
+            &hex[20..32]
+        )
+    };
+    assert_eq!(
+        guid_of(&body),
+        GUID,
+        "GUID is not the hash of the model description"
+    );
+    // A change to one variable (as an edit of variables.toml would make) gives another GUID.
+    let changed = body.replacen(r#"name="accelerator""#, r#"name="accelerator2""#, 1);
+    assert_ne!(changed, body);
+    assert_ne!(guid_of(&changed), GUID);
+    // The GUID has the registry format {8-4-4-4-12}.
+    let parts: Vec<usize> = GUID
+        .trim_matches(['{', '}'])
+        .split('-')
+        .map(str::len)
+        .collect();
+    assert_eq!(parts, [8, 4, 4, 4, 12]);
+    let names: BTreeSet<&str> = VARIABLES.iter().map(|v| v.name).collect();
+    assert!(names.contains("accelerator") && !names.contains("accelerator2"));
+}

@@ -1,0 +1,191 @@
+"""Cross-check the Rust `flc-eval` against a brute-force numeric reference.
+
+Runs `flc-eval` (env FLC_EVAL, else target/{release,debug}/flc-eval under the
+repository root or $CARGO_TARGET_DIR; built with cargo if missing) on seeded
+random inputs, including points exactly on membership breakpoints, at and
+beyond the universe edges and a few NaNs, and compares with
+fuzzy_reference.py. Requirement: max |ours - reference| <= 1e-6 x range.
+"""
+import copy
+import csv
+import io
+import json
+import math
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+import fuzzy_reference  # noqa: E402
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+DEFAULT_RB = ROOT / "resources" / "rulebase.json"
+MIXED_RB = ROOT / "tests" / "data" / "rulebase_mixed.json"
+N_SAMPLES = int(os.environ.get("FUZZY_XCHECK_SAMPLES", "10000"))
+TOL = 1e-6
+
+
+def flc_eval_binary():
+    env = os.environ.get("FLC_EVAL")
+    if env:
+        return env
+    dirs = [pathlib.Path(os.environ["CARGO_TARGET_DIR"])] if os.environ.get("CARGO_TARGET_DIR") else []
+    dirs.append(ROOT / "target")
+    for d in dirs:
+        for profile in ("release", "debug"):
+            p = d / profile / "flc-eval"
+            if p.exists():
+                return str(p)
+    subprocess.run(["cargo", "build", "--release", "-p", "fuzzy", "--bin", "flc-eval"], cwd=ROOT, check=True)
+    target = dirs[0]
+    return str(target / "release" / "flc-eval")
+
+
+@pytest.fixture(scope="module")
+def flc_eval():
+    return flc_eval_binary()
+
+
+def make_inputs(rb, n, seed):
+    """Random inputs: 70% uniform, 15% on breakpoints, 10% edges/outside, 5% NaN per column."""
+    rng = np.random.default_rng(seed)
+    cols = {}
+    for v in rb["inputs"]:
+        lo, hi = v["range"]
+        bps = sorted({p for t in v["terms"] for k in ("triangle", "trapezoid", "left_shoulder", "right_shoulder")
+                      for p in t.get(k, [])} | {lo, hi})
+        kind = rng.random(n)
+        x = lo + (hi - lo) * rng.random(n)
+        on_bp = kind < 0.15
+        x[on_bp] = rng.choice(bps, on_bp.sum())
+        edge = (kind >= 0.15) & (kind < 0.25)
+        x[edge] = rng.choice([lo, hi, lo - 0.5 * (hi - lo), hi + 1.0, -1e300, 1e300], edge.sum())
+        x[(kind >= 0.25) & (kind < 0.30)] = np.nan
+        cols[v["name"]] = x
+    return cols
+
+
+def run_flc(flc_eval, rb_path, cols, names):
+    buf = io.StringIO()
+    buf.write(",".join(names) + "\n")
+    for row in zip(*(cols[n] for n in names)):
+        buf.write(",".join(repr(float(x)) for x in row) + "\n")
+    res = subprocess.run([flc_eval, "-q", str(rb_path)], input=buf.getvalue(), capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    return list(csv.DictReader(io.StringIO(res.stdout)))
+
+
+def crosscheck(flc_eval, rb, rb_path, n, seed, grid_points=fuzzy_reference.GRID_POINTS):
+    ref = fuzzy_reference.Reference(rb, grid_points)
+    # Shuffle the input column order to exercise "any order" in the CSV header.
+    names = list(reversed(ref.input_names))
+    cols = make_inputs(rb, n, seed)
+    rows = run_flc(flc_eval, rb_path, cols, names)
+    assert len(rows) == n
+    worst = [0.0] * len(ref.outputs)
+    for i, row in enumerate(rows):
+        xs = {k: cols[k][i] for k in names}
+        want, _ = ref.evaluate(xs)
+        for k, o in enumerate(ref.outputs):
+            got = float(row[o["name"]])
+            err = abs(got - want[k]) / (o["hi"] - o["lo"])
+            worst[k] = max(worst[k], err)
+    return worst
+
+
+@pytest.mark.parametrize("rb_path,seed", [(DEFAULT_RB, 1), (MIXED_RB, 2)], ids=["default", "mixed"])
+def test_centroid_matches_reference(flc_eval, rb_path, seed):
+    rb = json.loads(rb_path.read_text())
+    worst = crosscheck(flc_eval, rb, rb_path, N_SAMPLES, seed)
+    print(f"\n{rb_path.name}: {N_SAMPLES} samples, max |ours - reference| / range per output = "
+          + ", ".join(f"{w:.3e}" for w in worst))
+    assert max(worst) <= TOL
+
+
+MODES = [
+    ("product", "max", "centroid", TOL),
+    ("min", "bounded_sum", "centroid", TOL),
+    ("min", "probabilistic_sum", "centroid", TOL),
+    ("product", "probabilistic_sum", "centroid", TOL),
+    ("min", "max", "bisector", TOL),
+    ("product", "bounded_sum", "bisector", TOL),
+    ("min", "probabilistic_sum", "bisector", TOL),
+    # Mean of maximum on a grid is only accurate to the grid spacing.
+    ("min", "max", "mean_of_maximum", 2e-5),
+    ("product", "max", "mean_of_maximum", 2e-5),
+    ("min", "bounded_sum", "mean_of_maximum", 2e-5),
+]
+
+
+@pytest.mark.parametrize("imp,agg,dfz,tol", MODES, ids=["-".join(m[:3]) for m in MODES])
+@pytest.mark.parametrize("rb_path", [DEFAULT_RB, MIXED_RB], ids=["default", "mixed"])
+def test_modes_match_reference(flc_eval, tmp_path, rb_path, imp, agg, dfz, tol):
+    rb = json.loads(rb_path.read_text())
+    rb.update(implication=imp, aggregation=agg, defuzzifier=dfz)
+    p = tmp_path / "rb.json"
+    p.write_text(json.dumps(rb))
+    worst = crosscheck(flc_eval, rb, p, max(N_SAMPLES // 10, 200), 7)
+    print(f"\n{rb_path.name} {imp}/{agg}/{dfz}: max dev / range = " + ", ".join(f"{w:.3e}" for w in worst))
+    assert max(worst) <= tol
+
+
+def test_skfuzzy_agrees_on_default_centroid(flc_eval):
+    skfuzzy = pytest.importorskip("skfuzzy")
+    rb = json.loads(DEFAULT_RB.read_text())
+    ref = fuzzy_reference.Reference(rb, 20_001)
+    cols = make_inputs(rb, 300, 3)
+    for k in cols:  # skfuzzy has no NaN convention: replace NaN by 0
+        cols[k] = np.nan_to_num(cols[k], nan=0.0)
+    rows = run_flc(flc_eval, DEFAULT_RB, cols, ref.input_names)
+    worst = 0.0
+    for i, row in enumerate(rows):
+        xs = {k: cols[k][i] for k in ref.input_names}
+        acts = [[] for _ in ref.outputs]
+        for r in rb["rules"]:
+            w = ref._cond(r["if"], xs)
+            for out, term in r["then"].items():
+                acts[ref.output_names.index(out)].append((term, w))
+        for k, o in enumerate(ref.outputs):
+            g = ref.aggregate(k, [a for a in acts[k] if a[1] > 0])
+            if g.max() <= 0:
+                continue
+            y = skfuzzy.defuzz(o["grid"], g, "centroid")
+            worst = max(worst, abs(float(row[o["name"]]) - y))
+    print(f"\nskfuzzy (20,001 points) vs flc-eval, default rule base: max dev {worst:.3e}")
+    assert worst <= 1e-5
+
+
+def test_cli_check_and_errors(flc_eval, tmp_path):
+    ok = subprocess.run([flc_eval, "--check", str(DEFAULT_RB)], capture_output=True, text=True)
+    assert ok.returncode == 0 and ok.stdout.strip() == "OK"
+    rb = json.loads(DEFAULT_RB.read_text())
+    bad = copy.deepcopy(rb)
+    bad["rules"][7]["if"]["brake_rate"] = "quick"
+    bad["rules"][3]["weight"] = 2
+    p = tmp_path / "bad.json"
+    p.write_text(json.dumps(bad))
+    res = subprocess.run([flc_eval, "--check", str(p)], capture_output=True, text=True)
+    assert res.returncode == 1
+    assert res.stdout.splitlines() == [
+        "rules[3].weight: weight 2 is not in [0, 1]",
+        'rules[7].if.brake_rate: unknown term "quick"',
+    ]
+    usage = subprocess.run([flc_eval], capture_output=True, text=True)
+    assert usage.returncode == 2
+    missing = subprocess.run([flc_eval, str(DEFAULT_RB)], input="brake,accelerator\n0,0\n",
+                             capture_output=True, text=True)
+    assert missing.returncode == 1 and 'missing input column "accelerator_rate"' in missing.stderr
+    # Extra columns are passed through verbatim; values round-trip exactly.
+    res = subprocess.run([flc_eval, str(DEFAULT_RB)],
+                         input="id,accelerator_rate,brake_rate,brake,accelerator\nrow-1,0.5,0,0,0.3\n",
+                         capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    rows = list(csv.DictReader(io.StringIO(res.stdout)))
+    assert rows[0]["id"] == "row-1"
+    ref = fuzzy_reference.Reference(rb)
+    want, _ = ref.evaluate({"accelerator_rate": 0.5, "brake_rate": 0.0, "brake": 0.0, "accelerator": 0.3})
+    assert math.isclose(float(rows[0]["acceleration"]), want[0], abs_tol=1e-9)
