@@ -73,7 +73,9 @@ fn workspace_root() -> PathBuf {
 
 fn run() -> Result<()> {
     let root = workspace_root();
-    let mut out = root.join("target/fmu").join(format!("{MODEL_IDENTIFIER}.fmu"));
+    let mut out = root
+        .join("target/fmu")
+        .join(format!("{MODEL_IDENTIFIER}.fmu"));
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -88,7 +90,8 @@ fn run() -> Result<()> {
     let built = build(&root)?;
     let xml = std::fs::read_to_string(built.out_dir.join("modelDescription.xml"))
         .map_err(|e| format!("{}: {e}", built.out_dir.display()))?;
-    let so = std::fs::read(&built.library).map_err(|e| format!("{}: {e}", built.library.display()))?;
+    let so =
+        std::fs::read(&built.library).map_err(|e| format!("{}: {e}", built.library.display()))?;
     let guid = check_model_description(&xml)?;
     check_binary(&so, &guid)?;
     let rule_base_path = root.join("resources/rulebase.json");
@@ -171,9 +174,12 @@ fn build(root: &Path) -> Result<Built> {
 }
 
 fn check_model_description(xml: &str) -> Result<String> {
-    let doc = roxmltree::Document::parse(xml).map_err(|e| format!("modelDescription.xml does not parse: {e}"))?;
+    let doc = roxmltree::Document::parse(xml)
+        .map_err(|e| format!("modelDescription.xml does not parse: {e}"))?;
     let root = doc.root_element();
-    if root.tag_name().name() != "fmiModelDescription" || root.attribute("fmiVersion") != Some("2.0") {
+    if root.tag_name().name() != "fmiModelDescription"
+        || root.attribute("fmiVersion") != Some("2.0")
+    {
         return Err("modelDescription.xml is not an FMI 2.0 model description".into());
     }
     let cs = root
@@ -190,7 +196,8 @@ fn check_model_description(xml: &str) -> Result<String> {
 
 fn check_binary(so: &[u8], guid: &str) -> Result<()> {
     use object::{Object, ObjectSymbol};
-    let file = object::File::parse(so).map_err(|e| format!("the library is not a readable object file: {e}"))?;
+    let file = object::File::parse(so)
+        .map_err(|e| format!("the library is not a readable object file: {e}"))?;
     if file.format() != object::BinaryFormat::Elf {
         return Err("the library is not an ELF shared object (linux64)".into());
     }
@@ -205,16 +212,24 @@ fn check_binary(so: &[u8], guid: &str) -> Result<()> {
         .filter(|s| !exported.contains(*s))
         .collect();
     if !missing.is_empty() {
-        return Err(format!("the library does not export: {}", missing.join(", ")));
+        return Err(format!(
+            "the library does not export: {}",
+            missing.join(", ")
+        ));
     }
     if !so.windows(guid.len()).any(|w| w == guid.as_bytes()) {
-        return Err(format!("the library does not carry the GUID {guid} of the modelDescription.xml"));
+        return Err(format!(
+            "the library does not carry the GUID {guid} of the modelDescription.xml"
+        ));
     }
     Ok(())
 }
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// documentation/index.html: what the FMU is, its variables (from the XML), the rule base.
@@ -224,11 +239,18 @@ fn documentation(xml: &str, rule_base: &fuzzy::RuleBase, rule_base_text: &str) -
     let mut h = String::new();
     let _ = writeln!(h, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{MODEL_IDENTIFIER}</title>");
     let _ = writeln!(h, "<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #aaa;padding:2px 6px;text-align:left}}</style></head><body>");
-    let _ = writeln!(h, "<h1>{MODEL_IDENTIFIER}</h1><p>{}</p>", esc(root.attribute("description").unwrap_or("")));
+    let _ = writeln!(
+        h,
+        "<h1>{MODEL_IDENTIFIER}</h1><p>{}</p>",
+        esc(root.attribute("description").unwrap_or(""))
+    );
     let _ = writeln!(h, "<p>FMI 2.0 Co-Simulation FMU. GUID <code>{}</code>, version {}. The FLC's rule base is <code>resources/rulebase.json</code>; replace it to retune the controller without recompiling.</p>",
         esc(root.attribute("guid").unwrap_or("")), esc(root.attribute("version").unwrap_or("")));
     let _ = writeln!(h, "<h2>Variables</h2><table><tr><th>name</th><th>causality</th><th>variability</th><th>type</th><th>unit</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>");
-    for v in root.descendants().filter(|n| n.has_tag_name("ScalarVariable")) {
+    for v in root
+        .descendants()
+        .filter(|n| n.has_tag_name("ScalarVariable"))
+    {
         let ty = v.children().find(|n| n.is_element());
         let attr = |k: &str| ty.and_then(|t| t.attribute(k)).unwrap_or("");
         let _ = writeln!(h, "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
@@ -237,39 +259,82 @@ fn documentation(xml: &str, rule_base: &fuzzy::RuleBase, rule_base_text: &str) -
             esc(v.attribute("description").unwrap_or("")));
     }
     let _ = writeln!(h, "</table>");
-    let _ = writeln!(h, "<h2>Rule base</h2><p>{}</p>", esc(rule_base.description.as_deref().unwrap_or("")));
+    let _ = writeln!(
+        h,
+        "<h2>Rule base</h2><p>{}</p>",
+        esc(rule_base.description.as_deref().unwrap_or(""))
+    );
     let _ = writeln!(h, "<h3>Variables and terms</h3><table><tr><th>variable</th><th>role</th><th>universe</th><th>terms</th></tr>");
     for (role, vars) in [("input", &rule_base.inputs), ("output", &rule_base.outputs)] {
         for var in vars.iter() {
             let terms: Vec<String> = var.terms.iter().map(|t| esc(&t.name)).collect();
-            let _ = writeln!(h, "<tr><td><code>{}</code></td><td>{role}</td><td>[{}, {}]</td><td>{}</td></tr>", esc(&var.name), var.range[0], var.range[1], terms.join(", "));
+            let _ = writeln!(
+                h,
+                "<tr><td><code>{}</code></td><td>{role}</td><td>[{}, {}]</td><td>{}</td></tr>",
+                esc(&var.name),
+                var.range[0],
+                var.range[1],
+                terms.join(", ")
+            );
         }
     }
-    let _ = writeln!(h, "</table><h3>Rules</h3><table><tr><th>#</th><th>rule</th></tr>");
+    let _ = writeln!(
+        h,
+        "</table><h3>Rules</h3><table><tr><th>#</th><th>rule</th></tr>"
+    );
     for (i, rule) in rule_base.rules.iter().enumerate() {
-        let _ = writeln!(h, "<tr><td>{}</td><td><code>{}</code></td></tr>", i + 1, esc(&rule_text(rule)));
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td><code>{}</code></td></tr>",
+            i + 1,
+            esc(&rule_text(rule))
+        );
     }
-    let _ = writeln!(h, "</table><h3>The file</h3><pre>{}</pre></body></html>", esc(rule_base_text));
+    let _ = writeln!(
+        h,
+        "</table><h3>The file</h3><pre>{}</pre></body></html>",
+        esc(rule_base_text)
+    );
     Ok(h)
 }
 
 fn condition_text(c: &fuzzy::Condition) -> String {
-    let parts: Vec<String> = c
-        .0
-        .iter()
-        .map(|clause| match clause {
-            fuzzy::Clause::Is { variable, term } => format!("{variable} is {term}"),
-            fuzzy::Clause::All(v) => format!("({})", v.iter().map(condition_text).collect::<Vec<_>>().join(" and ")),
-            fuzzy::Clause::Any(v) => format!("({})", v.iter().map(condition_text).collect::<Vec<_>>().join(" or ")),
-            fuzzy::Clause::Not(v) => format!("not ({})", condition_text(v)),
-        })
-        .collect();
+    let parts: Vec<String> =
+        c.0.iter()
+            .map(|clause| match clause {
+                fuzzy::Clause::Is { variable, term } => format!("{variable} is {term}"),
+                fuzzy::Clause::All(v) => format!(
+                    "({})",
+                    v.iter()
+                        .map(condition_text)
+                        .collect::<Vec<_>>()
+                        .join(" and ")
+                ),
+                fuzzy::Clause::Any(v) => format!(
+                    "({})",
+                    v.iter()
+                        .map(condition_text)
+                        .collect::<Vec<_>>()
+                        .join(" or ")
+                ),
+                fuzzy::Clause::Not(v) => format!("not ({})", condition_text(v)),
+            })
+            .collect();
     parts.join(" and ")
 }
 
 fn rule_text(rule: &fuzzy::Rule) -> String {
-    let then: Vec<String> = rule.then.0.iter().map(|(o, t)| format!("{o} is {t}")).collect();
-    let mut s = format!("if {} then {}", condition_text(&rule.condition), then.join(", "));
+    let then: Vec<String> = rule
+        .then
+        .0
+        .iter()
+        .map(|(o, t)| format!("{o} is {t}"))
+        .collect();
+    let mut s = format!(
+        "if {} then {}",
+        condition_text(&rule.condition),
+        then.join(", ")
+    );
     if rule.weight != 1.0 {
         s += &format!(" (weight {})", rule.weight);
     }
@@ -290,7 +355,8 @@ fn write_zip(out: &Path, files: &[(String, Vec<u8>)]) -> Result<()> {
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644);
     for (name, bytes) in files {
-        zip.start_file(name.as_str(), options).map_err(|e| format!("{name}: {e}"))?;
+        zip.start_file(name.as_str(), options)
+            .map_err(|e| format!("{name}: {e}"))?;
         zip.write_all(bytes).map_err(|e| format!("{name}: {e}"))?;
     }
     zip.finish().map_err(|e| e.to_string())?;
