@@ -298,43 +298,8 @@ fn documentation(xml: &str, rule_base: &fuzzy::RuleBase, rule_base_text: &str) -
     Ok(h)
 }
 
-fn condition_text(c: &fuzzy::Condition) -> String {
-    let parts: Vec<String> =
-        c.0.iter()
-            .map(|clause| match clause {
-                fuzzy::Clause::Is { variable, term } => format!("{variable} is {term}"),
-                fuzzy::Clause::All(v) => format!(
-                    "({})",
-                    v.iter()
-                        .map(condition_text)
-                        .collect::<Vec<_>>()
-                        .join(" and ")
-                ),
-                fuzzy::Clause::Any(v) => format!(
-                    "({})",
-                    v.iter()
-                        .map(condition_text)
-                        .collect::<Vec<_>>()
-                        .join(" or ")
-                ),
-                fuzzy::Clause::Not(v) => format!("not ({})", condition_text(v)),
-            })
-            .collect();
-    parts.join(" and ")
-}
-
 fn rule_text(rule: &fuzzy::Rule) -> String {
-    let then: Vec<String> = rule
-        .then
-        .0
-        .iter()
-        .map(|(o, t)| format!("{o} is {t}"))
-        .collect();
-    let mut s = format!(
-        "if {} then {}",
-        condition_text(&rule.condition),
-        then.join(", ")
-    );
+    let mut s = fuzzy::report::rule_text(rule);
     if rule.weight != 1.0 {
         s += &format!(" (weight {})", rule.weight);
     }

@@ -46,6 +46,7 @@ pub mod as_json;
 mod engine;
 mod error;
 pub mod model;
+pub mod report;
 mod validate;
 
 pub use engine::{Engine, Evaluation, MAX_OUTPUTS, MOM_TOLERANCE};
