@@ -57,7 +57,7 @@ impl Default for ControllerParams {
             period: 0.01,
             max_acceleration: 3.0,
             max_deceleration: 3.0,
-            rate_filter: 0.05,
+            rate_filter: 0.2,
             standstill_speed: 0.01,
         }
     }
