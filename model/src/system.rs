@@ -227,8 +227,11 @@ impl System {
         events: &mut dyn FnMut(ControllerEvent),
     ) -> Result<(), ModelError> {
         let h = self.plant.params().solver_step;
-        // Rounding-level time differences: relative to the step, and to t for long runs.
-        let eps = 1e-9 * h + 8.0 * f64::EPSILON * t_end.abs();
+        // A communication point within 1e-7 of a step of a grid point is that grid point: the
+        // master's clock (often a running sum of step sizes) drifts by rounding, and the
+        // model's own clock stays exactly on the grid, so the plant always advances by the
+        // same grid intervals however the master slices time.
+        let eps = 1e-7 * h + 8.0 * f64::EPSILON * t_end.abs();
         loop {
             if self.sample_time(self.next_sample) <= self.time + eps {
                 let now = self.plant.outputs(self.controller.command());
@@ -257,8 +260,6 @@ impl System {
                 self.next_grid += 1;
             }
         }
-        // Communication points are the master's: report its time, keep the grid indices.
-        self.time = self.time.max(t_end);
         let o = self.plant.outputs(self.controller.command());
         for (variable, value) in [
             ("engine_speed", o.omega2),

@@ -545,7 +545,13 @@ impl Controller {
         }
 
         let target = self.target;
-        let refs = mixer.references(target, plant.omega2, engine_available);
+        let mut refs = mixer.references(target, plant.omega2, engine_available);
+        if !engine_available && target >= 0.0 {
+            // The free engine shaft can only turn forwards: a ring reference below zero would
+            // spin it up through the gear instead of slowing the wheels. Going forward on the
+            // ring alone, the ring never runs backwards.
+            refs.motor_speed_ref = refs.motor_speed_ref.max(0.0);
+        }
         let idle = target == 0.0 && plant.wheel_stuck;
         // Idling with the wheels held by the road, the ring free-wheels at the idle balance
         // (paper Fig. 5): the DC motor drive is open. It closes (bumplessly) to move or brake.
@@ -558,12 +564,14 @@ impl Controller {
             load_torque: inputs.load_torque,
         };
 
+        // Changes at rounding level are not a change of driving condition.
         let magnitude_change = target.abs() - before.abs();
+        let noise = 1e-12 * target.abs().max(1.0);
         let condition = if self.reverse_engaged && (target != 0.0 || !plant.wheel_stuck) {
             DrivingCondition::Reversing
-        } else if magnitude_change > 0.0 {
+        } else if magnitude_change > noise {
             DrivingCondition::Accelerating
-        } else if magnitude_change < 0.0 {
+        } else if magnitude_change < -noise {
             DrivingCondition::Decelerating
         } else if target == 0.0 {
             if !standing {

@@ -6,6 +6,9 @@
 
 use serde::{Deserialize, Serialize};
 
+/// Rates below this (1/s) are rounding noise, not pedal motion.
+pub const NOISE_RATE: f64 = 1e-9;
+
 /// Longest window, in samples (bounds `controller.rate_filter / controller.period`).
 pub const MAX_WINDOW: usize = 64;
 
@@ -38,8 +41,15 @@ impl RateEstimator {
         let oldest = self.history[self.head];
         self.history[self.head] = position;
         self.head = (self.head + 1) % self.window;
-        // Held pedal: position == oldest exactly, so the rate is exactly 0.
-        (position - oldest) / (self.window as f64 * self.period)
+        // Held pedal: position == oldest exactly, so the rate is exactly 0. Importers that
+        // interpolate a held input can return it a rounding away from itself: such noise
+        // (far below any real pedal motion) reads as exactly 0 too.
+        let rate = (position - oldest) / (self.window as f64 * self.period);
+        if rate.abs() < NOISE_RATE {
+            0.0
+        } else {
+            rate
+        }
     }
 
     pub fn window(&self) -> usize {
