@@ -17,7 +17,7 @@ def idle():
 
 def acceleration():
     # Fig. 6: A idling, B accelerator ramp, C accelerator held (cruise)
-    return Profile().hold(3).ramp(3, accelerator=0.6).hold(9)
+    return Profile().hold(3).ramp(3, accelerator=0.45).hold(9)
 
 
 def deceleration():

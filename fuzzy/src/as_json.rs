@@ -1,4 +1,4 @@
-//! Serde adapter that stores a [`RuleBase`](crate::RuleBase) as its JSON text.
+//! Serde adapter that stores a [`RuleBase`] as its JSON text.
 //!
 //! For embedding a rule base in a non-self-describing format (such as an FMU state encoded
 //! with postcard): the rule base's own serde form skips absent optional fields, which only a

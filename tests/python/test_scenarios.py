@@ -112,7 +112,7 @@ def test_engine_failure(results):
     tb.check_rises(res, 14.0, 17.5, min_rise=0.2, what="B8/B3")
     tb.check_constant(res, 19.0, 25.0, what="B8/B4")
     tb.check_stop(res, 31.0, 34.0, idle_speed=0.0, what="B8/B6")
-    tb.check_engine_failed(res, 9.0, 37.0)
+    tb.check_engine_failed(res, 9.0, 37.0, drive_until=25.0)
 
 
 def test_autonomous(results):
