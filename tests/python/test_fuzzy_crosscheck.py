@@ -134,7 +134,7 @@ def test_modes_match_reference(flc_eval, tmp_path, rb_path, imp, agg, dfz, tol):
 
 
 def test_skfuzzy_agrees_on_default_centroid(flc_eval):
-    skfuzzy = pytest.importorskip("skfuzzy")
+    import skfuzzy  # a required test dependency (tests/python/requirements.txt): no skip
     rb = json.loads(DEFAULT_RB.read_text())
     ref = fuzzy_reference.Reference(rb, 20_001)
     cols = make_inputs(rb, 300, 3)
