@@ -154,49 +154,19 @@ fn header_matches_the_standard_and_the_library_runs() {
 
 #[test]
 fn header_declares_every_standard_function() {
-    let names = [
-        "fmi2GetTypesPlatform",
-        "fmi2GetVersion",
-        "fmi2SetDebugLogging",
-        "fmi2Instantiate",
-        "fmi2FreeInstance",
-        "fmi2SetupExperiment",
-        "fmi2EnterInitializationMode",
-        "fmi2ExitInitializationMode",
-        "fmi2Terminate",
-        "fmi2Reset",
-        "fmi2GetReal",
-        "fmi2GetInteger",
-        "fmi2GetBoolean",
-        "fmi2GetString",
-        "fmi2SetReal",
-        "fmi2SetInteger",
-        "fmi2SetBoolean",
-        "fmi2SetString",
-        "fmi2GetFMUstate",
-        "fmi2SetFMUstate",
-        "fmi2FreeFMUstate",
-        "fmi2SerializedFMUstateSize",
-        "fmi2SerializeFMUstate",
-        "fmi2DeSerializeFMUstate",
-        "fmi2GetDirectionalDerivative",
-        "fmi2SetRealInputDerivatives",
-        "fmi2GetRealOutputDerivatives",
-        "fmi2DoStep",
-        "fmi2CancelStep",
-        "fmi2GetStatus",
-        "fmi2GetRealStatus",
-        "fmi2GetIntegerStatus",
-        "fmi2GetBooleanStatus",
-        "fmi2GetStringStatus",
-    ];
+    // The standard's list, shared with fmu-pack's export check.
+    let names: Vec<&str> = include_str!("../fmu-pack/src/fmi2_cs_functions.txt")
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+        .collect();
     assert_eq!(names.len(), 34);
+    let c_source = std::fs::read_to_string(repo_root().join("tests/c/signatures.c")).unwrap();
     for n in names {
         assert!(
             hybrid_transmission::C_HEADER.contains(&format!("{n}(")),
             "the generated header does not declare {n}"
         );
-        let c_source = std::fs::read_to_string(repo_root().join("tests/c/signatures.c")).unwrap();
         assert!(
             c_source.contains(&format!("= {n};")),
             "signatures.c does not check {n}"

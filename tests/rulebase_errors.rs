@@ -182,37 +182,10 @@ fn rule_base_text(c: &Case) -> String {
 fn flc_eval() -> &'static Path {
     static PATH: OnceLock<PathBuf> = OnceLock::new();
     PATH.get_or_init(|| {
-        let exe = std::env::current_exe().expect("current_exe");
-        let deps = exe.parent().expect("test executable has a directory");
-        let profile_dir = deps.parent().expect("deps/ has a parent");
-        let target_dir = profile_dir.parent().expect("target dir");
-        let profile = profile_dir
-            .file_name()
-            .and_then(|s| s.to_str())
-            .unwrap_or("debug")
-            .to_string();
-        let mut cmd = Command::new(env!("CARGO"));
-        cmd.args(["build", "-p", "fuzzy", "--bin", "flc-eval"])
-            .arg("--target-dir")
-            .arg(target_dir)
-            .current_dir(repo_root());
-        if profile == "release" {
-            cmd.arg("--release");
-        } else if profile != "debug" {
-            cmd.args(["--profile", &profile]);
-        }
-        let status = cmd.status().expect("run cargo build");
-        assert!(
-            status.success(),
-            "cargo build -p fuzzy --bin flc-eval failed"
-        );
-        let bin = profile_dir.join(format!("flc-eval{}", std::env::consts::EXE_SUFFIX));
-        assert!(
-            bin.is_file(),
-            "{} not found after cargo build",
-            bin.display()
-        );
-        bin
+        cargo_build(
+            &["-p", "fuzzy", "--bin", "flc-eval"],
+            &format!("flc-eval{}", std::env::consts::EXE_SUFFIX),
+        )
     })
 }
 

@@ -17,43 +17,16 @@ use std::process::{Command, Stdio};
 
 const MODEL_IDENTIFIER: &str = "HybridTransmission";
 
-/// Every function an FMI 2.0 Co-Simulation FMU must export.
-const REQUIRED_SYMBOLS: &[&str] = &[
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
+/// Every function an FMI 2.0 Co-Simulation FMU must export (one name per line, `#` comments).
+const REQUIRED_SYMBOLS: &str = include_str!("fmi2_cs_functions.txt");
+
+/// The names in [`REQUIRED_SYMBOLS`].
+fn required_symbols() -> impl Iterator<Item = &'static str> {
+    REQUIRED_SYMBOLS
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+}
 
 type Result<T> = std::result::Result<T, String>;
 
@@ -206,9 +179,7 @@ fn check_binary(so: &[u8], guid: &str) -> Result<()> {
         .filter(|s| s.is_definition() && s.is_global())
         .filter_map(|s| s.name().ok().map(str::to_string))
         .collect();
-    let missing: Vec<&str> = REQUIRED_SYMBOLS
-        .iter()
-        .copied()
+    let missing: Vec<&str> = required_symbols()
         .filter(|s| !exported.contains(*s))
         .collect();
     if !missing.is_empty() {

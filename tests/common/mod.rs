@@ -242,6 +242,45 @@ pub fn repo_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The `target/<profile>` directory of the running test executable.
+pub fn profile_dir() -> PathBuf {
+    let exe = std::env::current_exe().expect("current_exe");
+    let deps = exe.parent().expect("test executable has a directory");
+    deps.parent().expect("deps/ has a parent").to_path_buf()
+}
+
+/// Runs `cargo build ARGS` with this test's profile and target directory and returns the
+/// path of `artifact` in the profile directory (asserting that it exists).
+pub fn cargo_build(args: &[&str], artifact: &str) -> PathBuf {
+    let profile_dir = profile_dir();
+    let profile = profile_dir
+        .file_name()
+        .and_then(|s| s.to_str())
+        .unwrap_or("debug")
+        .to_string();
+    let target_dir = profile_dir.parent().expect("target dir");
+    let mut cmd = std::process::Command::new(env!("CARGO"));
+    cmd.arg("build")
+        .args(args)
+        .arg("--target-dir")
+        .arg(target_dir)
+        .current_dir(repo_root());
+    if profile == "release" {
+        cmd.arg("--release");
+    } else if profile != "debug" {
+        cmd.args(["--profile", &profile]);
+    }
+    let status = cmd.status().expect("run cargo build");
+    assert!(status.success(), "cargo build {} failed", args.join(" "));
+    let built = profile_dir.join(artifact);
+    assert!(
+        built.is_file(),
+        "{} not found after cargo build",
+        built.display()
+    );
+    built
+}
+
 const LIB_NAME: &str = "libhybrid_transmission.so";
 
 /// Path of the FMU's shared library (see the module documentation).
@@ -253,43 +292,17 @@ pub fn library_path() -> PathBuf {
             assert!(p.is_file(), "HT_FMU_LIB={} is not a file", p.display());
             return p;
         }
-        let exe = std::env::current_exe().expect("current_exe");
-        let deps = exe.parent().expect("test executable has a directory");
-        let profile_dir = deps.parent().expect("deps/ has a parent");
-        for candidate in [deps.join(LIB_NAME), profile_dir.join(LIB_NAME)] {
+        let profile_dir = profile_dir();
+        for candidate in [
+            profile_dir.join("deps").join(LIB_NAME),
+            profile_dir.join(LIB_NAME),
+        ] {
             if candidate.is_file() {
                 return candidate;
             }
         }
         // Not built alongside the test: build it once with the same profile and target dir.
-        let profile = profile_dir
-            .file_name()
-            .and_then(|s| s.to_str())
-            .unwrap_or("debug")
-            .to_string();
-        let target_dir = profile_dir.parent().expect("target dir");
-        let mut cmd = std::process::Command::new(env!("CARGO"));
-        cmd.args(["build", "-p", "hybrid_transmission", "--lib"])
-            .arg("--target-dir")
-            .arg(target_dir)
-            .current_dir(repo_root());
-        if profile == "release" {
-            cmd.arg("--release");
-        } else if profile != "debug" {
-            cmd.args(["--profile", &profile]);
-        }
-        let status = cmd.status().expect("run cargo build");
-        assert!(
-            status.success(),
-            "cargo build -p hybrid_transmission --lib failed"
-        );
-        let built = profile_dir.join(LIB_NAME);
-        assert!(
-            built.is_file(),
-            "{} not found after cargo build",
-            built.display()
-        );
-        built
+        cargo_build(&["-p", "hybrid_transmission", "--lib"], LIB_NAME)
     })
     .clone()
 }

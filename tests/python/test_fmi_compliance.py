@@ -28,6 +28,7 @@ from fmpy.fmi2 import (
 from fmpy import calloc, free
 from fmpy.logging import addLoggerProxy
 from fmpy.validation import validate_fmu
+from libcosim_run import profile_value  # one definition of the profile timing for fmpy and libcosim runs
 
 SPEEDS = ["engine_speed", "motor_speed", "wheel_speed"]
 STATUS_LABEL = ["OK", "Warning", "Discard", "Error", "Fatal", "Pending"]
@@ -46,17 +47,6 @@ STEP_PROFILE = [
     [7.0, 0.0, 0.0],
     [8.0, 0.0, 0.6],
 ]
-
-
-def profile_value(profile, t, eps=1e-9):
-    """The pedals (accelerator, brake) in force at time t (each row applies from its time on)."""
-    acc, brake = profile[0][1], profile[0][2]
-    for row in profile:
-        if row[0] <= t + eps:
-            acc, brake = row[1], row[2]
-        else:
-            break
-    return acc, brake
 
 
 # ------------------------------------------------------------------ fixtures and helpers
