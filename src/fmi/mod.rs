@@ -464,6 +464,38 @@ impl<S: Slave> Instance<S> {
         FmiState::StepComplete,
     ];
 
+    /// Checks `value` against the variable's [min, max]: inside → (value, Ok); outside →
+    /// clamped with a Warning for clamped inputs (the pedals), else refused with Discard.
+    /// Either way the message names the variable, the value and the range.
+    fn in_range(&self, function: &str, v: &VarDef, value: f64) -> Result<(f64, Status), Status> {
+        let (lo, hi) = (
+            v.min.unwrap_or(f64::NEG_INFINITY),
+            v.max.unwrap_or(f64::INFINITY),
+        );
+        if (lo..=hi).contains(&value) {
+            return Ok((value, Status::Ok));
+        }
+        let name = v.name;
+        if v.clamp {
+            let clamped = value.clamp(lo, hi);
+            self.logger.status(
+                Status::Warning,
+                format_args!(
+                    "{function}: {name} = {value} is outside [{lo}, {hi}]; clamped to {clamped}"
+                ),
+            );
+            Ok((clamped, Status::Warning))
+        } else {
+            self.logger.status(
+                Status::Discard,
+                format_args!(
+                    "{function}: {name} = {value} is outside [{lo}, {hi}]; value not taken"
+                ),
+            );
+            Err(Status::Discard)
+        }
+    }
+
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         const F: &str = "fmi2SetReal";
         if let Err(s) = self.require(F, Self::SET_STATES) {
@@ -487,31 +519,13 @@ impl<S: Slave> Instance<S> {
                 worst = worst.max(Status::Discard);
                 continue;
             }
-            let (lo, hi) = (
-                v.min.unwrap_or(f64::NEG_INFINITY),
-                v.max.unwrap_or(f64::INFINITY),
-            );
-            if value < lo || value > hi {
-                if v.clamp {
-                    let clamped = value.clamp(lo, hi);
-                    self.logger.status(
-                        Status::Warning,
-                        format_args!(
-                            "{F}: {} = {value} is outside [{lo}, {hi}]; clamped to {clamped}",
-                            v.name
-                        ),
-                    );
-                    worst = worst.max(Status::Warning);
-                    value = clamped;
-                } else {
-                    self.logger.status(
-                        Status::Discard,
-                        format_args!(
-                            "{F}: {} = {value} is outside [{lo}, {hi}]; value not taken",
-                            v.name
-                        ),
-                    );
-                    worst = worst.max(Status::Discard);
+            match self.in_range(F, v, value) {
+                Ok((x, status)) => {
+                    value = x;
+                    worst = worst.max(status);
+                }
+                Err(status) => {
+                    worst = worst.max(status);
                     continue;
                 }
             }
@@ -537,20 +551,9 @@ impl<S: Slave> Instance<S> {
             if let Err(s) = self.settable(F, v) {
                 return s;
             }
-            let x = f64::from(value);
-            let (lo, hi) = (
-                v.min.unwrap_or(f64::NEG_INFINITY),
-                v.max.unwrap_or(f64::INFINITY),
-            );
-            if x < lo || x > hi {
-                self.logger.status(
-                    Status::Discard,
-                    format_args!(
-                        "{F}: {} = {value} is outside [{lo}, {hi}]; value not taken",
-                        v.name
-                    ),
-                );
-                worst = worst.max(Status::Discard);
+            // Integer variables are never clamped (only the pedals are, see the table).
+            if let Err(status) = self.in_range(F, v, f64::from(value)) {
+                worst = worst.max(status);
                 continue;
             }
             if !self.slave.set_integer(vr, value) {
