@@ -8,6 +8,7 @@
 //! the DC motor runs below the idle balance ω5 = k_idle·ω2.
 
 use crate::plant::Gear;
+use serde::{Deserialize, Serialize};
 
 /// Speed references for the two inner loops (rad/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -17,7 +18,7 @@ pub struct References {
 }
 
 /// The mixer's limits.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Mixer {
     pub gear: Gear,
     /// Engine idle speed (rad/s).

@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// Controller parameters (FMI names in the field docs).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ControllerParams {
     /// `engine.idle_speed` (rad/s).
     pub idle_speed: f64,
@@ -336,8 +336,7 @@ impl FlcLayout {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Controller {
     params: ControllerParams,
-    mixer_limits: (f64, f64, f64),
-    gear: Gear,
+    mixer: Mixer,
     layout: FlcLayout,
     accelerator_rate: RateEstimator,
     brake_rate: RateEstimator,
@@ -366,13 +365,13 @@ impl Controller {
         params.validate()?;
         let layout = FlcLayout::of(engine)?;
         Ok(Controller {
-            params: params.clone(),
-            mixer_limits: (
-                params.idle_speed,
-                params.engine_max_speed,
-                MOTOR_HEADROOM * motor_v_max / motor_k,
-            ),
-            gear,
+            params: *params,
+            mixer: Mixer {
+                gear,
+                idle_speed: params.idle_speed,
+                engine_max_speed: params.engine_max_speed,
+                motor_max_speed: MOTOR_HEADROOM * motor_v_max / motor_k,
+            },
             layout,
             accelerator_rate: RateEstimator::new(params.rate_filter, params.period, 0.0),
             brake_rate: RateEstimator::new(params.rate_filter, params.period, 0.0),
@@ -384,15 +383,6 @@ impl Controller {
             flc: FlcSample::default(),
             command: DriveCommand::default(),
         })
-    }
-
-    fn mixer(&self) -> Mixer {
-        Mixer {
-            gear: self.gear,
-            idle_speed: self.mixer_limits.0,
-            engine_max_speed: self.mixer_limits.1,
-            motor_max_speed: self.mixer_limits.2,
-        }
     }
 
     pub fn command(&self) -> &DriveCommand {
@@ -427,9 +417,9 @@ impl Controller {
         engine: &mut Engine,
         events: &mut dyn FnMut(ControllerEvent),
     ) {
-        let p = self.params.clone();
+        let p = self.params;
         let period = p.period;
-        let mixer = self.mixer();
+        let mixer = self.mixer;
         let omega_arm = plant.omega_arm;
         let standing = plant.wheel_stuck || omega_arm.abs() <= p.standstill_speed;
 
