@@ -189,6 +189,24 @@ fn flc_eval() -> &'static Path {
     })
 }
 
+/// A fresh `resources/` folder holding `text` as its rulebase.json: (folder, file).
+fn write_resources(name: &str, text: &str) -> (PathBuf, PathBuf) {
+    let dir = temp_dir(name).join("resources");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("rulebase.json");
+    std::fs::write(&file, text).unwrap();
+    (dir, file)
+}
+
+/// `flc-eval --check FILE`.
+fn check_with_cli(file: &Path) -> std::process::Output {
+    Command::new(flc_eval())
+        .arg("--check")
+        .arg(file)
+        .output()
+        .expect("run flc-eval")
+}
+
 // ------------------------------------------------------------------ one case
 
 #[track_caller]
@@ -227,17 +245,10 @@ fn run_case(name: &str) {
         "{name}: kind of {message:?}"
     );
 
-    let dir = temp_dir(name).join("resources");
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("rulebase.json");
-    std::fs::write(&file, &text).unwrap();
+    let (dir, file) = write_resources(name, &text);
 
     // (b) The CLI: exit 1, the same message first (it lists every error, in file order).
-    let out = Command::new(flc_eval())
-        .arg("--check")
-        .arg(&file)
-        .output()
-        .expect("run flc-eval");
+    let out = check_with_cli(&file);
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(
@@ -364,15 +375,8 @@ fn base_is_valid() {
     });
     let rb = fuzzy::RuleBase::from_json_str(&text).expect("base parses");
     fuzzy::Engine::new(&rb).expect("base is valid");
-    let dir = temp_dir("base").join("resources");
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("rulebase.json");
-    std::fs::write(&file, &text).unwrap();
-    let out = Command::new(flc_eval())
-        .arg("--check")
-        .arg(&file)
-        .output()
-        .expect("run flc-eval");
+    let (dir, file) = write_resources("base", &text);
+    let out = check_with_cli(&file);
     assert_eq!(out.status.code(), Some(0), "{out:?}");
     assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "OK");
     // Panics on NULL; frees the instance on drop.
