@@ -470,9 +470,33 @@ fn variables_rs(t: &Table, guid: &str) -> String {
         "pub const LOG_CATEGORIES: &[&str] = &[{}];",
         cats.join(", ")
     );
+    // Dense vr → row index, so a getter finds each variable with one load; value references
+    // are small here. Sparse tables (some vr above DENSE_VR_LIMIT) get an empty index and
+    // `lookup` falls back to binary search.
+    const DENSE_VR_LIMIT: u32 = 4096;
+    let max_vr = sorted.last().map_or(0, |v| v.vr);
+    let index: Vec<String> = if max_vr < DENSE_VR_LIMIT {
+        let mut index = vec![u16::MAX; max_vr as usize + 1];
+        for (row, v) in sorted.iter().enumerate() {
+            index[v.vr as usize] = row as u16;
+        }
+        index.iter().map(u16::to_string).collect()
+    } else {
+        Vec::new()
+    };
+    let _ = writeln!(
+        s,
+        "/// Row of `VARIABLES` for each value reference (u16::MAX: none); empty if sparse."
+    );
+    let _ = writeln!(
+        s,
+        "pub static VR_INDEX: [u16; {}] = [{}];",
+        index.len(),
+        index.join(", ")
+    );
     let _ = writeln!(s, "/// Every variable, sorted by value reference.");
     let _ = writeln!(s, "pub static VARIABLES: &[VarDef] = &[");
-    for v in sorted {
+    for v in &sorted {
         let ty = if v.ty == "Enumeration" {
             "Integer"
         } else {

@@ -182,10 +182,9 @@ impl Slave for Adapter {
             return Err(SlaveError("the model is not initialized".into()));
         };
         let inputs = self.inputs;
-        system
-            .advance_to(t + h, &inputs, &mut |e| report_event(report, e))
+        self.outputs = system
+            .advance_to_outputs(t + h, &inputs, &mut |e| report_event(report, e))
             .map_err(|e| SlaveError(e.to_string()))?;
-        self.outputs = system.outputs();
         Ok(())
     }
 }

@@ -9,7 +9,7 @@
 use crate::controller::{
     Controller, ControllerError, ControllerEvent, ControllerParams, DrivingCondition, Inputs,
 };
-use crate::plant::{Gear, Plant, PlantError, PlantParams};
+use crate::plant::{Gear, Plant, PlantError, PlantOutputs, PlantParams};
 use fuzzy::{Engine, RuleBase};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -226,6 +226,27 @@ impl System {
         inputs: &Inputs,
         events: &mut dyn FnMut(ControllerEvent),
     ) -> Result<(), ModelError> {
+        self.advance(t_end, inputs, events).map(drop)
+    }
+
+    /// [`Self::advance_to`], returning [`Self::outputs`] at `t_end` (computed once: the
+    /// plant's outputs are the dearest part of a step after the integration itself).
+    pub fn advance_to_outputs(
+        &mut self,
+        t_end: f64,
+        inputs: &Inputs,
+        events: &mut dyn FnMut(ControllerEvent),
+    ) -> Result<Outputs, ModelError> {
+        let p = self.advance(t_end, inputs, events)?;
+        Ok(self.outputs_of(p))
+    }
+
+    fn advance(
+        &mut self,
+        t_end: f64,
+        inputs: &Inputs,
+        events: &mut dyn FnMut(ControllerEvent),
+    ) -> Result<PlantOutputs, ModelError> {
         let h = self.plant.params().solver_step;
         // A communication point within 1e-7 of a step of a grid point is that grid point: the
         // master's clock (often a running sum of step sizes) drifts by rounding, and the
@@ -275,13 +296,17 @@ impl System {
                 });
             }
         }
-        Ok(())
+        Ok(o)
     }
 
     pub fn outputs(&self) -> Outputs {
+        self.outputs_of(self.plant.outputs(self.controller.command()))
+    }
+
+    /// The outputs, given the plant's at the current instant.
+    fn outputs_of(&self, p: PlantOutputs) -> Outputs {
         let c = &self.controller;
         let cmd = c.command();
-        let p = self.plant.outputs(cmd);
         let flc = c.flc();
         Outputs {
             engine_speed: p.omega2,

@@ -65,6 +65,14 @@ impl Modes {
     }
 }
 
+/// sat(ω) of the engine shaft, the ring shaft and the carrier at one state. Each is a tanh,
+/// the dearest operation of the vector field, so an evaluation computes each once.
+struct Sats {
+    w2: f64,
+    w5: f64,
+    arm: f64,
+}
+
 /// Vector field value plus the algebraic quantities it used.
 struct Eval {
     dx: State,
@@ -85,18 +93,31 @@ impl Plant {
         super::sat(omega, self.params.friction_band)
     }
 
+    /// The three sat(ω) of state `x` (a stuck carrier has sat = 0).
+    fn sats(&self, x: &State, stuck: bool) -> Sats {
+        Sats {
+            w2: self.sat(x[W2]),
+            w5: self.sat(x[W5]),
+            arm: if stuck {
+                0.0
+            } else {
+                self.sat(self.gear.omega_arm(x[W2], x[W5]))
+            },
+        }
+    }
+
     /// Shaft torques without the carrier: K·i − b·ω − load·sat(ω) (N·m).
-    fn shaft_torques(&self, x: &State) -> (f64, f64) {
+    fn shaft_torques(&self, x: &State, s: &Sats) -> (f64, f64) {
         let (e, m) = (&self.params.engine, &self.params.motor);
-        let q2 = e.k * x[I2] - e.b * x[W2] - e.load * self.sat(x[W2]);
-        let q5 = m.k * x[I5] - m.b * x[W5] - m.load * self.sat(x[W5]);
+        let q2 = e.k * x[I2] - e.b * x[W2] - e.load * s.w2;
+        let q5 = m.k * x[I5] - m.b * x[W5] - m.load * s.w5;
         (q2, q5)
     }
 
-    /// Road load τ_L at carrier speed `w_arm` (N·m).
-    fn road_load(&self, w_arm: f64, cmd: &DriveCommand) -> f64 {
+    /// Road load τ_L at carrier speed `w_arm` with `sat_arm` = sat(w_arm) (N·m).
+    fn road_load(&self, w_arm: f64, sat_arm: f64, cmd: &DriveCommand) -> f64 {
         let v = &self.params.vehicle;
-        v.rolling_torque * self.sat(w_arm) + v.viscous * w_arm + cmd.load_torque
+        v.rolling_torque * sat_arm + v.viscous * w_arm + cmd.load_torque
     }
 
     fn mass(&self) -> Matrix2<f64> {
@@ -110,25 +131,33 @@ impl Plant {
         )
     }
 
-    /// M⁻¹·q by Cholesky (M is SPD for validated parameters; Cramer's rule
-    /// is only a never-taken fallback that avoids a panic path).
+    /// M⁻¹·q by Cramer's rule: M is a 2×2 SPD matrix for validated parameters
+    /// (det ≥ J_e·J_m > 0), for which that is exact to rounding and a fraction of the cost
+    /// of a factorization at every evaluation of the vector field.
     fn solve_mass(&self, q: Vector2<f64>) -> Vector2<f64> {
         let m = self.mass();
-        match m.cholesky() {
-            Some(c) => c.solve(&q),
-            None => {
-                let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
-                Vector2::new(
-                    (m[(1, 1)] * q[0] - m[(0, 1)] * q[1]) / det,
-                    (m[(0, 0)] * q[1] - m[(1, 0)] * q[0]) / det,
-                )
-            }
-        }
+        let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+        Vector2::new(
+            (m[(1, 1)] * q[0] - m[(0, 1)] * q[1]) / det,
+            (m[(0, 0)] * q[1] - m[(1, 0)] * q[0]) / det,
+        )
     }
 
     /// Shaft accelerations (rad/s²) and carrier torque τ_c (N·m) in a mode.
     fn accel(&self, x: &State, stuck: bool, locked: bool, cmd: &DriveCommand) -> (f64, f64, f64) {
-        let (q2, q5) = self.shaft_torques(x);
+        self.accel_with(x, &self.sats(x, stuck), stuck, locked, cmd)
+    }
+
+    /// [`Self::accel`] with the sat(ω) of `x` already computed.
+    fn accel_with(
+        &self,
+        x: &State,
+        s: &Sats,
+        stuck: bool,
+        locked: bool,
+        cmd: &DriveCommand,
+    ) -> (f64, f64, f64) {
+        let (q2, q5) = self.shaft_torques(x, s);
         let g = &self.gear;
         let (j2, j5, jv) = (
             self.params.engine.j,
@@ -147,12 +176,16 @@ impl Plant {
             }
             // 1 DOF: the ring drives the carrier alone.
             (false, true) => {
-                let tl = self.road_load(g.k_ring * x[W5], cmd);
+                let w_arm = g.k_ring * x[W5];
+                // The engine is held at 0, so this is the carrier speed of `s.arm` unless
+                // rounding left a residue in ω2.
+                let sat_arm = if x[W2] == 0.0 { s.arm } else { self.sat(w_arm) };
+                let tl = self.road_load(w_arm, sat_arm, cmd);
                 let a5 = (q5 - g.k_ring * tl) / (j5 + g.k_ring * g.k_ring * jv);
                 (0.0, a5, jv * g.k_ring * a5 + tl)
             }
             (false, false) => {
-                let tl = self.road_load(g.omega_arm(x[W2], x[W5]), cmd);
+                let tl = self.road_load(g.omega_arm(x[W2], x[W5]), s.arm, cmd);
                 let a = self.solve_mass(Vector2::new(q2 - g.k_sun * tl, q5 - g.k_ring * tl));
                 (a[0], a[1], jv * (g.k_sun * a[0] + g.k_ring * a[1]) + tl)
             }
@@ -196,7 +229,8 @@ impl Plant {
             dx[Z5] = dz;
             dx[I5] = (v - mo.r * i5 - mo.k * w5) / mo.l;
         }
-        let (a2, a5, tau_c) = self.accel(x, m.stuck, m.locked, cmd);
+        let s = self.sats(x, m.stuck);
+        let (a2, a5, tau_c) = self.accel_with(x, &s, m.stuck, m.locked, cmd);
         dx[W2] = a2;
         dx[W5] = a5;
         let w_arm = self.omega_arm_of(x, m.stuck);
@@ -210,9 +244,9 @@ impl Plant {
             + mo.r * i5 * i5
             + e.b * w2 * w2
             + mo.b * w5 * w5
-            + e.load * self.sat(w2) * w2
-            + mo.load * self.sat(w5) * w5
-            + veh.rolling_torque * self.sat(w_arm) * w_arm
+            + e.load * s.w2 * w2
+            + mo.load * s.w5 * w5
+            + veh.rolling_torque * s.arm * w_arm
             + veh.viscous * w_arm * w_arm;
         dx[E_LOAD] = cmd.load_torque * w_arm;
         dx[E_THRU] = p2.abs() + p5.abs();
