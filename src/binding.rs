@@ -150,6 +150,8 @@ fn report_event(report: &mut Report<'_>, e: ControllerEvent) {
 }
 
 impl Slave for Adapter {
+    const MAX_TIME: f64 = model::MAX_TIME;
+
     fn get_real(&self, vr: u32) -> Option<f64> {
         get_real(self, vr)
     }

@@ -62,14 +62,17 @@ const OK: fmi2Status = Status::Ok as fmi2Status;
 const ERROR: fmi2Status = Status::Error as fmi2Status;
 const FATAL: fmi2Status = Status::Fatal as fmi2Status;
 
-/// What an `fmi2Component` points to.
+/// What an `fmi2Component` points to. `repr(C)` puts the tag first, so checking a foreign
+/// pointer reads only its first 8 bytes (Rust's layout may move the tag anywhere).
+#[repr(C)]
 struct Component {
     /// Guards against a pointer that is not (or no longer) one of ours.
     tag: u64,
     instance: Instance<Adapter>,
 }
 
-/// What an `fmi2FMUstate` points to.
+/// What an `fmi2FMUstate` points to (`repr(C)`: tag first, as for [`Component`]).
+#[repr(C)]
 struct BoxedState {
     tag: u64,
     snapshot: Snapshot<Adapter>,

@@ -8,4 +8,4 @@ pub mod plant;
 pub mod system;
 
 pub use controller::{ControllerParams, DrivingCondition, Inputs};
-pub use system::{ModelError, Outputs, Parameters, System};
+pub use system::{ModelError, Outputs, Parameters, System, MAX_INTERVALS_PER_ADVANCE, MAX_TIME};

@@ -14,6 +14,16 @@ use fuzzy::{Engine, RuleBase};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
+/// Largest |time| (s) the model's clock accepts. Beyond it the spacing of doubles
+/// (ulp(1e10) ≈ 2e-6 s) nears the finest grid (solver.step ≥ 1e-7 s): the grid points
+/// t0 + n·h would stop advancing and a step would never end.
+pub const MAX_TIME: f64 = 1e10;
+
+/// Most solver and controller intervals one [`System::advance_to`] may take (at about 1 µs
+/// each, minutes of CPU): a longer step is refused up front rather than seeming to hang the
+/// importer. Split such a step into several.
+pub const MAX_INTERVALS_PER_ADVANCE: f64 = 1e8;
+
 /// Every model parameter.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Parameters {
@@ -31,6 +41,17 @@ pub enum ModelError {
         variable: &'static str,
         time: f64,
     },
+    /// A start or end time outside ±[`MAX_TIME`].
+    TimeOutOfRange {
+        time: f64,
+    },
+    /// A step longer than [`MAX_INTERVALS_PER_ADVANCE`] grid intervals.
+    StepTooLong {
+        from: f64,
+        to: f64,
+        intervals: f64,
+        interval: f64,
+    },
 }
 
 impl fmt::Display for ModelError {
@@ -40,7 +61,20 @@ impl fmt::Display for ModelError {
             ModelError::Controller(e) => e.fmt(f),
             ModelError::NotFinite { variable, time } => write!(
                 f,
-                "{variable} became non-finite at t = {time} s (the parameter set makes the dynamics unstable for solver.step)"
+                "{variable} became non-finite at t = {time} s (the inputs or the parameter set make the dynamics unstable for solver.step)"
+            ),
+            ModelError::TimeOutOfRange { time } => write!(
+                f,
+                "time {time} s is outside [-{MAX_TIME:e}, {MAX_TIME:e}] s, where the fixed-step grids can no longer be resolved"
+            ),
+            ModelError::StepTooLong {
+                from,
+                to,
+                intervals,
+                interval,
+            } => write!(
+                f,
+                "the step from t = {from} s to {to} s spans {intervals:.3e} grid intervals of {interval} s; at most {MAX_INTERVALS_PER_ADVANCE:e} per step (split it into shorter steps)"
             ),
         }
     }
@@ -145,12 +179,20 @@ impl From<System> for SystemData {
 
 impl TryFrom<SystemData> for System {
     type Error = String;
+    /// Bytes from elsewhere are checked like a fresh model: the parameters (a zero step or
+    /// period would never end a step) and the clock (grid indices that do not belong to the
+    /// time would replay or skip intervals).
     fn try_from(d: SystemData) -> Result<System, String> {
         let mut engine = Engine::new(&d.rule_base).map_err(|e| e.to_string())?;
         engine
             .set_held_outputs(&d.held_outputs)
             .map_err(|e| e.to_string())?;
-        Ok(System {
+        d.plant.params().validate().map_err(|e| e.to_string())?;
+        d.controller
+            .params()
+            .validate()
+            .map_err(|e| e.to_string())?;
+        let system = System {
             rule_base: d.rule_base,
             engine,
             plant: d.plant,
@@ -159,7 +201,9 @@ impl TryFrom<SystemData> for System {
             time: d.time,
             next_grid: d.next_grid,
             next_sample: d.next_sample,
-        })
+        };
+        system.check_clock()?;
+        Ok(system)
     }
 }
 
@@ -170,6 +214,9 @@ impl System {
         rule_base: &RuleBase,
         start_time: f64,
     ) -> Result<System, ModelError> {
+        if !start_time.is_finite() || start_time.abs() > MAX_TIME {
+            return Err(ModelError::TimeOutOfRange { time: start_time });
+        }
         let plant = Plant::new(&params.plant)?;
         let engine = Engine::new(rule_base).map_err(|e| {
             ModelError::Controller(ControllerError::RuleBase {
@@ -211,6 +258,39 @@ impl System {
         &self.controller
     }
 
+    /// The clock invariants `advance` keeps: times finite, in order and within ±MAX_TIME;
+    /// the next solver grid point lies in (t, t + step] and the next controller sample in
+    /// [t, t + period] (to the tolerance of a communication point).
+    fn check_clock(&self) -> Result<(), String> {
+        let (t0, t) = (self.start_time, self.time);
+        let in_range = |x: f64| x.is_finite() && x.abs() <= MAX_TIME;
+        if !(in_range(t0) && in_range(t) && t >= t0) {
+            return Err(format!(
+                "clock: start time {t0} s and time {t} s must be finite, in order and within ±{MAX_TIME:e} s"
+            ));
+        }
+        let (h, period) = (
+            self.plant.params().solver_step,
+            self.controller.params().period,
+        );
+        let eps = 2.0 * (1e-7 * h.min(period) + 8.0 * f64::EPSILON * t.abs());
+        let grid = self.grid_time(self.next_grid);
+        if !(grid > t - eps && grid <= t + h + eps) {
+            return Err(format!(
+                "clock: solver grid point {} ({grid} s) does not follow time {t} s (solver.step = {h} s)",
+                self.next_grid
+            ));
+        }
+        let sample = self.sample_time(self.next_sample);
+        if !(sample >= t - eps && sample <= t + period + eps) {
+            return Err(format!(
+                "clock: controller sample {} ({sample} s) does not follow time {t} s (controller.period = {period} s)",
+                self.next_sample
+            ));
+        }
+        Ok(())
+    }
+
     fn grid_time(&self, n: u64) -> f64 {
         self.start_time + n as f64 * self.plant.params().solver_step
     }
@@ -248,6 +328,19 @@ impl System {
         events: &mut dyn FnMut(ControllerEvent),
     ) -> Result<PlantOutputs, ModelError> {
         let h = self.plant.params().solver_step;
+        if !t_end.is_finite() || t_end.abs() > MAX_TIME {
+            return Err(ModelError::TimeOutOfRange { time: t_end });
+        }
+        let interval = h.min(self.controller.params().period);
+        let intervals = (t_end - self.time) / interval;
+        if intervals > MAX_INTERVALS_PER_ADVANCE {
+            return Err(ModelError::StepTooLong {
+                from: self.time,
+                to: t_end,
+                intervals,
+                interval,
+            });
+        }
         // A communication point within 1e-7 of a step of a grid point is that grid point: the
         // master's clock (often a running sum of step sizes) drifts by rounding, and the
         // model's own clock stays exactly on the grid, so the plant always advances by the

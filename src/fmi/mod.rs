@@ -82,6 +82,9 @@ impl fmt::Display for SlaveError {
 
 /// What the FMI layer needs from the model behind it.
 pub trait Slave: Clone + Serialize + DeserializeOwned {
+    /// Largest |time| (s) the slave can step to; `fmi2SetupExperiment` and `fmi2DoStep`
+    /// refuse times beyond it (found by fuzz/fmi_calls: a start time of -1e300 used to hang).
+    const MAX_TIME: f64;
     fn get_real(&self, vr: u32) -> Option<f64>;
     fn get_integer(&self, vr: u32) -> Option<i32>;
     fn get_boolean(&self, vr: u32) -> Option<bool>;
@@ -268,6 +271,12 @@ impl<S: Slave> Instance<S> {
         if !start_time.is_finite() {
             return self.error(format_args!(
                 "fmi2SetupExperiment: startTime = {start_time} is not finite"
+            ));
+        }
+        if start_time.abs() > S::MAX_TIME {
+            let max = S::MAX_TIME;
+            return self.error(format_args!(
+                "fmi2SetupExperiment: startTime = {start_time:e} s is outside [-{max:e}, {max:e}] s (the fixed-step grids cannot be resolved there)"
             ));
         }
         if let Some(stop) = stop_time {
@@ -624,6 +633,12 @@ impl<S: Slave> Instance<S> {
             ));
         }
         let end = t + h;
+        if end.abs() > S::MAX_TIME {
+            let max = S::MAX_TIME;
+            return self.error(format_args!(
+                "{F}: the step to {end:e} s leaves the time range [-{max:e}, {max:e}] s"
+            ));
+        }
         if let Some(stop) = self.stop_time {
             if end > stop + time_tolerance(stop) {
                 return self.error(format_args!(
@@ -785,16 +800,20 @@ impl<S: Slave> Instance<S> {
     pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<Snapshot<S>, Status> {
         const F: &str = "fmi2DeSerializeFMUstate";
         self.require(F, Self::STATE_STATES)?;
+        // Refused bytes leave the instance as it was: log, but keep the state.
+        let refuse = |this: &Self, why: fmt::Arguments<'_>| {
+            this.logger
+                .status(Status::Error, format_args!("{F}: {why}"));
+            Err(Status::Error)
+        };
         match snapshot::decode::<Snapshot<S>>(GUID, bytes) {
-            Ok(s) if s.state == FmiState::Fatal => {
-                Err(self.error(format_args!("{F}: the serialized state is in state Fatal")))
-            }
+            // Only a forged state can be Fatal (fmi2GetFMUstate refuses that state).
+            Ok(s) if s.state == FmiState::Fatal => refuse(
+                self,
+                format_args!("the serialized state is in state Fatal, which no FMU state may hold"),
+            ),
             Ok(s) => Ok(s),
-            Err(e) => {
-                // Refused bytes leave the instance as it was: log, but keep the state.
-                self.logger.status(Status::Error, format_args!("{F}: {e}"));
-                Err(Status::Error)
-            }
+            Err(e) => refuse(self, format_args!("{e}")),
         }
     }
 

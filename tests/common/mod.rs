@@ -658,3 +658,380 @@ pub fn assert_same_run(what: &str, expected: &[Vec<u64>], got: &[Vec<u64>], firs
         }
     }
 }
+
+// ---------------------------------------------------------------- scenarios, all outputs, heap
+
+/// Value references of the eight inputs, in the column order of the scenario files.
+pub const INPUT_VRS: [Vr; 8] = [1, 2, 3, 4, 5, 6, 7, 8];
+/// Which of [`INPUT_VRS`] are Booleans (ignition, reverse, engine_failed, autonomous).
+pub const INPUT_IS_BOOLEAN: [bool; 8] = [true, false, false, true, true, true, false, false];
+
+/// The inputs at their start values (ignition on, everything else 0 / false).
+pub const START_INPUTS: [f64; 8] = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+
+/// One scenario of `scenarios/` (fmpy CSV input format): a staircase whose rows lie on the
+/// 0.1 s grid, a repeated time stamp being a step to the later row's values.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    pub name: String,
+    /// (row time in ms, the eight inputs)
+    rows: Vec<(u64, [f64; 8])>,
+}
+
+impl Scenario {
+    /// Reads `scenarios/<name>.csv`, checking the header names the inputs in our order.
+    pub fn load(name: &str) -> Scenario {
+        let path = repo_root().join("scenarios").join(format!("{name}.csv"));
+        let text = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+        let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+        let header = lines.next().expect("header");
+        let names: Vec<&str> = header.split(',').map(str::trim).collect();
+        let expected: Vec<&str> = std::iter::once("time")
+            .chain(INPUT_VRS.iter().map(|&vr| {
+                VARIABLES
+                    .iter()
+                    .find(|v| v.vr == vr)
+                    .expect("input vr in the table")
+                    .name
+            }))
+            .collect();
+        assert_eq!(names, expected, "{}: header", path.display());
+        let rows: Vec<(u64, [f64; 8])> = lines
+            .map(|l| {
+                let v: Vec<f64> = l
+                    .split(',')
+                    .map(|x| x.trim().parse().expect("a number"))
+                    .collect();
+                assert_eq!(v.len(), 9, "{}: row {l:?}", path.display());
+                let mut inputs = [0.0; 8];
+                inputs.copy_from_slice(&v[1..]);
+                ((v[0] * 1000.0).round() as u64, inputs)
+            })
+            .collect();
+        assert!(!rows.is_empty(), "{}: no rows", path.display());
+        Scenario {
+            name: name.to_string(),
+            rows,
+        }
+    }
+
+    /// The names of all `scenarios/*.csv`, sorted.
+    pub fn names() -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(repo_root().join("scenarios"))
+            .expect("scenarios/")
+            .filter_map(|e| {
+                let p = e.ok()?.path();
+                (p.extension()? == "csv").then(|| p.file_stem()?.to_str().map(String::from))?
+            })
+            .collect();
+        names.sort();
+        names
+    }
+
+    /// The last row's time (ms): the scenario's stop time.
+    pub fn stop_ms(&self) -> u64 {
+        self.rows.last().expect("rows").0
+    }
+
+    /// The inputs in force at `ms`: the last row at or before it.
+    pub fn inputs_at(&self, ms: u64) -> [f64; 8] {
+        let i = self.rows.partition_point(|r| r.0 <= ms);
+        self.rows[i.saturating_sub(1)].1
+    }
+}
+
+impl Fmu {
+    /// Sets the eight inputs (Booleans from non-zero values); asserts fmi2OK.
+    #[track_caller]
+    pub fn set_inputs(&self, inputs: &[f64; 8]) {
+        for ((&vr, &boolean), &x) in INPUT_VRS.iter().zip(&INPUT_IS_BOOLEAN).zip(inputs) {
+            let s = if boolean {
+                self.set_boolean(vr, x != 0.0)
+            } else {
+                self.set_real(vr, x)
+            };
+            assert_eq!(s, OK, "setting input vr {vr} = {x}:\n{}", self.log.dump());
+        }
+    }
+
+    /// Several Booleans (as 0/1); asserts fmi2OK.
+    #[track_caller]
+    pub fn booleans(&self, vrs: &[Vr]) -> Vec<c_int> {
+        let mut out = vec![-12345; vrs.len()];
+        // SAFETY: arrays of vrs.len() elements.
+        let s =
+            unsafe { (self.api.get_boolean)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        assert_eq!(s, OK, "fmi2GetBoolean:\n{}", self.log.dump());
+        out
+    }
+
+    /// Several Integers (and Enumerations); asserts fmi2OK.
+    #[track_caller]
+    pub fn integers(&self, vrs: &[Vr]) -> Vec<c_int> {
+        let mut out = vec![-12345; vrs.len()];
+        // SAFETY: arrays of vrs.len() elements.
+        let s =
+            unsafe { (self.api.get_integer)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        assert_eq!(s, OK, "fmi2GetInteger:\n{}", self.log.dump());
+        out
+    }
+
+    /// Every output now: Reals as bit patterns, then Integers/Enumerations, then Booleans,
+    /// in the order of [`output_vrs`].
+    #[track_caller]
+    pub fn all_outputs(&self) -> Vec<u64> {
+        let (reals, integers, booleans) = output_groups();
+        let mut row = bits(&self.get_reals(&reals));
+        row.extend(self.integers(&integers).iter().map(|&x| x as u32 as u64));
+        row.extend(self.booleans(&booleans).iter().map(|&x| x as u32 as u64));
+        row
+    }
+}
+
+/// The output value references split by how they are read: (Real, Integer or Enumeration,
+/// Boolean), each in table order.
+pub fn output_groups() -> (Vec<Vr>, Vec<Vr>, Vec<Vr>) {
+    // Enumerations are Integers in the table (accessed with fmi2GetInteger).
+    let of = |ty: VarType| -> Vec<Vr> {
+        VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Output && v.ty == ty)
+            .map(|v| v.vr)
+            .collect()
+    };
+    (
+        of(VarType::Real),
+        of(VarType::Integer),
+        of(VarType::Boolean),
+    )
+}
+
+/// The value references of [`Fmu::all_outputs`]' columns.
+pub fn output_vrs() -> Vec<Vr> {
+    let (mut vrs, integers, booleans) = output_groups();
+    vrs.extend(integers);
+    vrs.extend(booleans);
+    vrs
+}
+
+/// Runs `steps` communication steps of `h` from t = 0, setting `inputs(k)` before step `k`,
+/// and returns [`Fmu::all_outputs`] after each step. Asserts every call returns fmi2OK.
+#[track_caller]
+pub fn run_inputs(
+    fmu: &Fmu,
+    h: f64,
+    steps: usize,
+    inputs: impl Fn(usize) -> [f64; 8],
+) -> Vec<Vec<u64>> {
+    (0..steps)
+        .map(|k| {
+            fmu.set_inputs(&inputs(k));
+            let s = fmu.do_step(k as f64 * h, h);
+            assert_eq!(s, OK, "DoStep at step {k}:\n{}", fmu.log.dump());
+            fmu.all_outputs()
+        })
+        .collect()
+}
+
+/// Runs a scenario to its stop time with communication steps of `h` (a divisor of 0.1 s),
+/// applying each row at its time as fmpy does; returns the outputs after each step.
+#[track_caller]
+pub fn run_scenario(fmu: &Fmu, scenario: &Scenario, h: f64) -> Vec<Vec<u64>> {
+    let h_ms = (h * 1000.0).round() as u64;
+    assert!(
+        h_ms > 0 && 100 % h_ms == 0,
+        "h = {h} s is not a divisor of 0.1 s"
+    );
+    let steps = (scenario.stop_ms() / h_ms) as usize;
+    run_inputs(fmu, h, steps, |k| scenario.inputs_at(k as u64 * h_ms))
+}
+
+/// Asserts two runs of [`Fmu::all_outputs`] rows are identical bit for bit, naming the first
+/// difference (step, time with step `h`, value reference).
+#[track_caller]
+pub fn assert_same_outputs(what: &str, expected: &[Vec<u64>], got: &[Vec<u64>], h: f64) {
+    assert_eq!(expected.len(), got.len(), "{what}: different lengths");
+    let vrs = output_vrs();
+    let reals = output_groups().0.len();
+    for (k, (e, g)) in expected.iter().zip(got).enumerate() {
+        if let Some(j) = e.iter().zip(g).position(|(a, b)| a != b) {
+            let show = |x: u64| {
+                if j < reals {
+                    f64::from_bits(x).to_string()
+                } else {
+                    x.to_string()
+                }
+            };
+            panic!(
+                "{what}: step {k} (t = {}): output vr {} differs: {} vs {}",
+                (k + 1) as f64 * h,
+                vrs[j],
+                show(e[j]),
+                show(g[j])
+            );
+        }
+    }
+}
+
+/// Whether this process runs under valgrind (its preloaded allocator replaces glibc's, so
+/// [`heap_in_use`] reads 0 there; valgrind's own leak check takes its place).
+pub fn under_valgrind() -> bool {
+    std::env::var_os("LD_PRELOAD").is_some_and(|p| p.to_string_lossy().contains("vgpreload"))
+}
+
+/// Bytes of heap in use (glibc's `mallinfo2().uordblks`, all arenas).
+pub fn heap_in_use() -> usize {
+    // SAFETY: mallinfo2 only reads the allocator's statistics.
+    unsafe { libc::mallinfo2() }.uordblks
+}
+
+/// The process's resident set size in KiB (`VmRSS` of /proc/self/status), if readable.
+pub fn rss_kib() -> Option<u64> {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()?
+        .lines()
+        .find_map(|l| l.strip_prefix("VmRSS:"))?
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()
+}
+
+// ---------------------------------------------------------------- status queries, states, resources
+
+impl Fmu {
+    pub fn cancel_step(&self) -> Status {
+        // SAFETY: live component.
+        unsafe { (self.api.cancel_step)(self.c) }
+    }
+
+    /// `fmi2GetRealStatus(kind)`: the status and the value written.
+    pub fn real_status(&self, kind: c_int) -> (Status, f64) {
+        let mut v = f64::NAN;
+        // SAFETY: live component; `v` writable.
+        let s = unsafe { (self.api.get_real_status)(self.c, kind, &mut v) };
+        (s, v)
+    }
+
+    /// `fmi2GetBooleanStatus(kind)`: the status and the value written.
+    pub fn boolean_status(&self, kind: c_int) -> (Status, c_int) {
+        let mut v = -12345;
+        // SAFETY: live component; `v` writable.
+        let s = unsafe { (self.api.get_boolean_status)(self.c, kind, &mut v) };
+        (s, v)
+    }
+
+    /// The instance's current state, serialized (get, serialize, free; asserts fmi2OK).
+    #[track_caller]
+    pub fn state_bytes(&self) -> Vec<u8> {
+        let mut state: FmuState = std::ptr::null_mut();
+        assert_eq!(self.get_state(&mut state), OK, "{}", self.log.dump());
+        let bytes = self.serialize(state);
+        assert_eq!(self.free_state(&mut state), OK, "{}", self.log.dump());
+        bytes
+    }
+}
+
+/// A fresh `resources/` folder holding `rule_base` as rulebase.json; returns its file URI.
+pub fn resources_with_rule_base(name: &str, rule_base: &str) -> String {
+    let dir = temp_dir(name).join("resources");
+    std::fs::create_dir_all(&dir).expect("create resources/");
+    std::fs::write(dir.join("rulebase.json"), rule_base).expect("write rulebase.json");
+    format!("file://{}", percent_encode_path(&dir))
+}
+
+/// Calls every `fmi2*` function that takes an `fmi2Component` with `c` (valid other
+/// arguments) and returns each function's status (`fmi2FreeInstance` is not called).
+///
+/// # Safety
+/// `c` must be NULL, a live instance, or a readable pointer the FMU will refuse.
+pub unsafe fn call_every_function(c: Component) -> Vec<(&'static str, Status)> {
+    let a = api();
+    let vr: Vr = VR_ACCELERATOR;
+    let (mut real, mut int, mut string) = (0.0f64, 0 as c_int, std::ptr::null::<c_char>());
+    let mut state: FmuState = std::ptr::null_mut();
+    let mut size = 0usize;
+    let mut byte = [0 as c_char; 4];
+    let order: c_int = 1;
+    let known = 1.0f64;
+    let mut st: Status = 0;
+    // SAFETY: every pointer argument is valid for the call; `c` per this function's contract.
+    unsafe {
+        vec![
+            (
+                "fmi2SetDebugLogging",
+                (a.set_debug_logging)(c, 1, 0, std::ptr::null()),
+            ),
+            (
+                "fmi2SetupExperiment",
+                (a.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0),
+            ),
+            (
+                "fmi2EnterInitializationMode",
+                (a.enter_initialization_mode)(c),
+            ),
+            (
+                "fmi2ExitInitializationMode",
+                (a.exit_initialization_mode)(c),
+            ),
+            ("fmi2Terminate", (a.terminate)(c)),
+            ("fmi2Reset", (a.reset)(c)),
+            ("fmi2GetReal", (a.get_real)(c, &vr, 1, &mut real)),
+            ("fmi2GetInteger", (a.get_integer)(c, &vr, 1, &mut int)),
+            ("fmi2GetBoolean", (a.get_boolean)(c, &vr, 1, &mut int)),
+            ("fmi2GetString", (a.get_string)(c, &vr, 1, &mut string)),
+            ("fmi2SetReal", (a.set_real)(c, &vr, 1, &real)),
+            ("fmi2SetInteger", (a.set_integer)(c, &vr, 1, &int)),
+            ("fmi2SetBoolean", (a.set_boolean)(c, &vr, 1, &int)),
+            ("fmi2SetString", (a.set_string)(c, &vr, 1, &string)),
+            ("fmi2GetFMUstate", (a.get_fmu_state)(c, &mut state)),
+            ("fmi2SetFMUstate", (a.set_fmu_state)(c, state)),
+            ("fmi2FreeFMUstate", (a.free_fmu_state)(c, &mut state)),
+            (
+                "fmi2SerializedFMUstateSize",
+                (a.serialized_fmu_state_size)(c, state, &mut size),
+            ),
+            (
+                "fmi2SerializeFMUstate",
+                (a.serialize_fmu_state)(c, state, byte.as_mut_ptr(), 4),
+            ),
+            (
+                "fmi2DeSerializeFMUstate",
+                (a.deserialize_fmu_state)(c, byte.as_ptr(), 4, &mut state),
+            ),
+            (
+                "fmi2GetDirectionalDerivative",
+                (a.get_directional_derivative)(c, &vr, 1, &vr, 1, &known, &mut real),
+            ),
+            (
+                "fmi2SetRealInputDerivatives",
+                (a.set_real_input_derivatives)(c, &vr, 1, &order, &real),
+            ),
+            (
+                "fmi2GetRealOutputDerivatives",
+                (a.get_real_output_derivatives)(c, &vr, 1, &order, &mut real),
+            ),
+            ("fmi2DoStep", (a.do_step)(c, 0.0, 0.1, 1)),
+            ("fmi2CancelStep", (a.cancel_step)(c)),
+            ("fmi2GetStatus", (a.get_status)(c, DO_STEP_STATUS, &mut st)),
+            (
+                "fmi2GetRealStatus",
+                (a.get_real_status)(c, LAST_SUCCESSFUL_TIME, &mut real),
+            ),
+            (
+                "fmi2GetIntegerStatus",
+                (a.get_integer_status)(c, DO_STEP_STATUS, &mut int),
+            ),
+            (
+                "fmi2GetBooleanStatus",
+                (a.get_boolean_status)(c, TERMINATED, &mut int),
+            ),
+            (
+                "fmi2GetStringStatus",
+                (a.get_string_status)(c, DO_STEP_STATUS, &mut string),
+            ),
+        ]
+    }
+}

@@ -1,0 +1,469 @@
+//! Writes the committed seed corpora into `fuzz/corpus/<target>/` (run it again after the
+//! variable table or the state format changes):
+//!
+//! ```sh
+//! cargo run --manifest-path fuzz/Cargo.toml --example seed_corpus
+//! ```
+//!
+//! * `fmi_calls`: readable call sequences (a normal run, misuse, FMU states, re-instantiation);
+//! * `deserialize_state`: payloads of real serialized states (framed by the target, so they
+//!   survive GUID changes) and one complete state as is;
+//! * `rulebase`: the default and mixed rule bases, operator variants, and a selection of the
+//!   broken variants of `tests/data/bad_rulebases.json`.
+
+use ht_fuzz::*;
+use hybrid_transmission::ffi::*;
+use hybrid_transmission::fmi::variables::GUID;
+use serde_json::Value;
+use std::ffi::{c_char, CString};
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::ptr::null_mut;
+
+fn corpus(target: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("corpus")
+        .join(target);
+    // Regenerate from scratch: stale seeds must not linger.
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).expect("create corpus dir");
+    dir
+}
+
+fn vr(name: &str) -> Vr {
+    Vr::named(name)
+}
+
+fn call_sequences() -> Vec<(&'static str, Vec<Op>)> {
+    use Op::*;
+    let init = |inst| {
+        vec![
+            SetupExperiment {
+                inst,
+                tolerance: None,
+                start: real(0.0),
+                stop: Some(real(30.0)),
+            },
+            EnterInitializationMode { inst },
+            ExitInitializationMode { inst },
+        ]
+    };
+    let step = |inst| DoStep {
+        inst,
+        t: Time::Now,
+        h: real(0.1),
+        no_set_prior: false,
+    };
+    let pedals = |inst, acc: f64, brake: f64| SetReal {
+        inst,
+        values: vec![(vr("accelerator"), real(acc)), (vr("brake"), real(brake))],
+        arrays: Arrays::Valid,
+    };
+    let outputs = |inst| GetReal {
+        inst,
+        vrs: vec![
+            vr("engine_speed"),
+            vr("motor_speed"),
+            vr("wheel_speed"),
+            vr("battery_energy"),
+        ],
+        arrays: Arrays::Valid,
+    };
+    let mut normal = init(0);
+    normal.extend([step(0), pedals(0, 0.5, 0.0), step(0), step(0), outputs(0)]);
+    normal.extend([
+        pedals(0, 0.0, 1.0),
+        step(0),
+        outputs(0),
+        Terminate { inst: 0 },
+    ]);
+
+    let mut misuse = vec![
+        DoStep {
+            inst: 0,
+            t: Time::Now,
+            h: real(0.1),
+            no_set_prior: false,
+        },
+        Reset { inst: 0 },
+        SetReal {
+            inst: 0,
+            values: vec![(vr("gear.k_sun"), real(0.5))],
+            arrays: Arrays::Valid,
+        },
+        Reset { inst: 0 },
+        SetReal {
+            inst: 0,
+            values: vec![(vr("accelerator"), real(f64::NAN))],
+            arrays: Arrays::Valid,
+        },
+        SetReal {
+            inst: 0,
+            values: vec![(vr("accelerator"), real(2.0))],
+            arrays: Arrays::Valid,
+        },
+        SetInteger {
+            inst: 0,
+            values: vec![(vr("gear.N_sun"), Int::Table(0))],
+            arrays: Arrays::Valid,
+        },
+        GetReal {
+            inst: 0,
+            vrs: vec![Vr::Bad(0)],
+            arrays: Arrays::NullValue,
+        },
+        SetDebugLogging {
+            inst: 1,
+            on: true,
+            categories: Categories::Unknown,
+        },
+        SetDebugLogging {
+            inst: 1,
+            on: true,
+            categories: Categories::Known(0x7f),
+        },
+    ];
+    misuse.extend(init(1));
+    misuse.extend([
+        DoStep {
+            inst: 1,
+            t: Time::Offset(real(1.0)),
+            h: real(0.1),
+            no_set_prior: false,
+        },
+        Reset { inst: 1 },
+    ]);
+    misuse.extend(init(1));
+    misuse.extend([
+        DoStep {
+            inst: 1,
+            t: Time::Now,
+            h: real(-0.01),
+            no_set_prior: false,
+        },
+        GetStatusQuery {
+            inst: 1,
+            query: Query::Real,
+            kind: 2,
+            null_value: false,
+        },
+        CancelStep { inst: 1 },
+        GetStatusQuery {
+            inst: 1,
+            query: Query::Boolean,
+            kind: 3,
+            null_value: false,
+        },
+        Unsupported {
+            inst: 1,
+            which: ht_fuzz::Unsupported::DirectionalDerivative,
+        },
+        SetString {
+            inst: 1,
+            vrs: vec![vr("accelerator")],
+            arrays: Arrays::Valid,
+        },
+    ]);
+
+    let mut states = init(0);
+    states.extend([
+        pedals(0, 0.4, 0.0),
+        step(0),
+        GetFmuState {
+            inst: 0,
+            slot: Slot::Index(0),
+        },
+        step(0),
+        step(0),
+        SetFmuState {
+            inst: 0,
+            slot: Slot::Index(0),
+        },
+        Serialize {
+            inst: 0,
+            slot: Slot::Index(0),
+            buffer: 0,
+            size: Buffer::Exact,
+        },
+        Deserialize {
+            inst: 1,
+            buffer: 0,
+            slot: Slot::Index(1),
+            bytes: Bytes::Intact,
+        },
+        SetFmuState {
+            inst: 1,
+            slot: Slot::Index(1),
+        },
+        step(1),
+        outputs(1),
+        Deserialize {
+            inst: 1,
+            buffer: 0,
+            slot: Slot::Index(2),
+            bytes: Bytes::Flip { at: 40, mask: 1 },
+        },
+        Deserialize {
+            inst: 0,
+            buffer: 0,
+            slot: Slot::Foreign,
+            bytes: Bytes::Intact,
+        },
+        Serialize {
+            inst: 0,
+            slot: Slot::Index(1),
+            buffer: 1,
+            size: Buffer::Smaller,
+        },
+        SerializedSize {
+            inst: 0,
+            slot: Slot::Index(1),
+            null_size: false,
+        },
+        FreeFmuState {
+            inst: 0,
+            slot: Slot::Index(0),
+        },
+        GetFmuState {
+            inst: 1,
+            slot: Slot::Index(3),
+        },
+    ]);
+
+    let mut lifecycle = vec![
+        FreeInstance { inst: 1 },
+        GetReal {
+            inst: 1,
+            vrs: vec![vr("wheel_speed")],
+            arrays: Arrays::Valid,
+        },
+        Instantiate {
+            inst: 1,
+            how: Instantiation::WrongGuid,
+        },
+        Instantiate {
+            inst: 1,
+            how: Instantiation::MissingResources,
+        },
+        Instantiate {
+            inst: 1,
+            how: Instantiation::NoLogger,
+        },
+    ];
+    lifecycle.extend(init(1));
+    lifecycle.extend([
+        SetBoolean {
+            inst: 1,
+            values: vec![(vr("engine_failed"), Int::Table(1))],
+            arrays: Arrays::Valid,
+        },
+        pedals(1, 1.0, 0.0),
+        step(1),
+        step(1),
+        Terminate { inst: 1 },
+        GetStatusQuery {
+            inst: 1,
+            query: Query::Status,
+            kind: 0,
+            null_value: false,
+        },
+        Reset { inst: 1 },
+    ]);
+
+    let mut params = vec![
+        SetReal {
+            inst: 0,
+            values: vec![
+                (vr("solver.step"), real(0.01)),
+                (vr("controller.period"), real(0.1)),
+            ],
+            arrays: Arrays::Valid,
+        },
+        SetInteger {
+            inst: 0,
+            values: vec![(vr("gear.N_ring"), Int::Table(4))],
+            arrays: Arrays::Valid,
+        },
+    ];
+    params.extend(init(0));
+    params.extend([
+        step(0),
+        GetInteger {
+            inst: 0,
+            vrs: vec![vr("driving_condition_code")],
+            arrays: Arrays::Valid,
+        },
+    ]);
+
+    vec![
+        ("normal_run", normal),
+        ("misuse", misuse),
+        ("fmu_states", states),
+        ("lifecycle", lifecycle),
+        ("parameters", params),
+    ]
+}
+
+/// A started instance, stepped with the accelerator at `acc` for `steps` × 0.1 s.
+fn serialized_state(acc: f64, steps: usize, finish: &str) -> Vec<u8> {
+    let stats = LogStats::default();
+    let functions = callbacks(&stats, true);
+    let (name, guid) = (CString::new("seed").unwrap(), CString::new(GUID).unwrap());
+    let res = CString::new(resource_uri()).unwrap();
+    // SAFETY: valid C strings and callbacks outliving the instance's calls below; every
+    // call gets our live component and arrays of the stated lengths.
+    unsafe {
+        let c = fmi2Instantiate(
+            name.as_ptr(),
+            1,
+            guid.as_ptr(),
+            res.as_ptr(),
+            &functions,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        if steps > 0 {
+            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
+            assert_eq!(fmi2EnterInitializationMode(c), 0);
+            assert_eq!(fmi2ExitInitializationMode(c), 0);
+            let vr = 2u32;
+            assert_eq!(fmi2SetReal(c, &vr, 1, &acc), 0);
+            for k in 0..steps {
+                assert_eq!(fmi2DoStep(c, k as f64 * 0.1, 0.1, 0), 0);
+            }
+        }
+        match finish {
+            "terminated" => assert_eq!(fmi2Terminate(c), 0),
+            "error" => assert_eq!(fmi2CancelStep(c), 3),
+            _ => {}
+        }
+        let mut state = null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut state), 0);
+        let mut size = 0;
+        assert_eq!(fmi2SerializedFMUstateSize(c, state, &mut size), 0);
+        let mut bytes = vec![0u8; size];
+        assert_eq!(
+            fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr() as *mut c_char, size),
+            0
+        );
+        assert_eq!(fmi2FreeFMUstate(c, &mut state), 0);
+        fmi2FreeInstance(c);
+        bytes
+    }
+}
+
+/// Applies a case of bad_rulebases.json (JSON-pointer patches, then text edits).
+fn bad_rulebase(default: &Value, case: &Value) -> Option<String> {
+    if case["base"] != "default" {
+        return None;
+    }
+    let mut doc = default.clone();
+    for p in case["patch"].as_array()? {
+        if let Some(path) = p["remove"].as_str() {
+            let (parent, key) = path.rsplit_once('/')?;
+            match doc.pointer_mut(parent)? {
+                Value::Object(m) => {
+                    m.remove(key);
+                }
+                Value::Array(a) => {
+                    a.remove(key.parse().ok()?);
+                }
+                _ => return None,
+            }
+        } else {
+            let path = p["path"].as_str()?;
+            let (parent, key) = path.rsplit_once('/')?;
+            match doc.pointer_mut(parent)? {
+                Value::Object(m) => {
+                    m.insert(key.to_string(), p["value"].clone());
+                }
+                Value::Array(a) => *a.get_mut(key.parse::<usize>().ok()?)? = p["value"].clone(),
+                _ => return None,
+            }
+        }
+    }
+    let mut text = serde_json::to_string_pretty(&doc).ok()?;
+    for e in case["text_edits"].as_array().into_iter().flatten() {
+        text = text.replace(e["find"].as_str()?, e["replace"].as_str()?);
+    }
+    Some(text)
+}
+
+fn main() {
+    let dir = corpus("fmi_calls");
+    for (name, ops) in call_sequences() {
+        let mut w = Writer::default();
+        for op in &ops {
+            w.op(op);
+        }
+        // The decoder must read back exactly these calls.
+        let mut r = Reader::new(&w.out);
+        let decoded: Vec<String> = std::iter::from_fn(|| r.op())
+            .map(|o| format!("{o:?}"))
+            .collect();
+        let written: Vec<String> = ops.iter().map(|o| format!("{o:?}")).collect();
+        assert_eq!(decoded, written, "seed {name} does not round-trip");
+        fs::write(dir.join(name), &w.out).unwrap();
+    }
+
+    let dir = corpus("deserialize_state");
+    for (name, acc, steps, finish) in [
+        ("instantiated", 0.0, 0, ""),
+        ("idle", 0.0, 5, ""),
+        ("accelerating", 0.6, 20, ""),
+        ("terminated", 0.3, 3, "terminated"),
+        ("error", 0.0, 2, "error"),
+    ] {
+        let state = serialized_state(acc, steps, finish);
+        let mut framed = vec![1u8];
+        framed.extend_from_slice(payload(&state));
+        assert_eq!(frame(&framed[1..]), state, "frame() must rebuild the state");
+        fs::write(dir.join(format!("payload_{name}")), framed).unwrap();
+        if name == "accelerating" {
+            let mut raw = vec![0u8];
+            raw.extend_from_slice(&state);
+            fs::write(dir.join("raw_accelerating"), raw).unwrap();
+        }
+    }
+
+    let dir = corpus("rulebase");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let default_text = fs::read_to_string(root.join("resources/rulebase.json")).unwrap();
+    fs::write(dir.join("default.json"), &default_text).unwrap();
+    fs::copy(
+        root.join("tests/data/rulebase_mixed.json"),
+        dir.join("mixed.json"),
+    )
+    .unwrap();
+    let default: Value = serde_json::from_str(&default_text).unwrap();
+    for (key, value) in [
+        ("defuzzifier", "bisector"),
+        ("defuzzifier", "mean_of_maximum"),
+        ("aggregation", "bounded_sum"),
+        ("aggregation", "probabilistic_sum"),
+        ("implication", "product"),
+    ] {
+        let mut doc = default.clone();
+        doc[key] = Value::from(value);
+        let text = serde_json::to_string(&doc).unwrap();
+        fs::write(dir.join(format!("{value}.json")), text).unwrap();
+    }
+    let bad: Value = serde_json::from_str(
+        &fs::read_to_string(root.join("tests/data/bad_rulebases.json")).unwrap(),
+    )
+    .unwrap();
+    // Every fourth broken variant keeps the corpus small yet covers most error kinds.
+    for case in bad["cases"].as_array().unwrap().iter().step_by(4) {
+        if let Some(text) = bad_rulebase(&default, case) {
+            let name = case["name"].as_str().unwrap();
+            fs::write(dir.join(format!("bad_{name}.json")), text).unwrap();
+        }
+    }
+    println!(
+        "seed corpora written under {}",
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("corpus")
+            .display()
+    );
+}

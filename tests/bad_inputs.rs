@@ -1,0 +1,894 @@
+//! The bad-input table `tests/data/bad_inputs.toml`, driven row by row.
+//!
+//! Each row names a function, the bad argument, the status the call must return, the state
+//! the instance is left in and (part of) the message the FMU must log. The actions are a
+//! `match` from row id to code (see [`actions!`]); a row without an action, or an action
+//! without a row, fails the test. The README's "Bad inputs" table is generated from the same
+//! file by `scripts/readme_tables.py`, so the documentation is what this test checks.
+
+mod common;
+use common::*;
+use serde::Deserialize;
+use std::collections::HashSet;
+use std::ffi::{c_char, c_int, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ptr::{null, null_mut};
+
+const TABLE: &str = "tests/data/bad_inputs.toml";
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Table {
+    row: Vec<Row>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Row {
+    id: String,
+    function: String,
+    argument: String,
+    input: String,
+    state: String,
+    stop_time: Option<f64>,
+    status: String,
+    after: String,
+    message: String,
+}
+
+/// What the bad call returned.
+#[derive(Debug)]
+enum Returned {
+    Status(Status),
+    /// `fmi2Instantiate` returned NULL.
+    Null,
+    /// `fmi2Instantiate` returned an instance.
+    Component,
+    /// The function returns nothing (`fmi2FreeInstance`).
+    Void,
+}
+
+impl Returned {
+    fn name(&self) -> String {
+        match self {
+            Returned::Status(s) => status_name(*s).to_string(),
+            Returned::Null => "NULL".into(),
+            Returned::Component => "a component".into(),
+            Returned::Void => "void".into(),
+        }
+    }
+}
+
+fn status_name(s: Status) -> &'static str {
+    match s {
+        OK => "fmi2OK",
+        WARNING => "fmi2Warning",
+        DISCARD => "fmi2Discard",
+        ERROR => "fmi2Error",
+        FATAL => "fmi2Fatal",
+        _ => "(not an fmi2Status)",
+    }
+}
+
+/// What an action without a prepared instance leaves behind.
+struct Outcome {
+    returned: Returned,
+    log: Vec<LogEntry>,
+    /// An instance the action created and that the state check continues with.
+    fmu: Option<Fmu>,
+}
+
+enum Action {
+    /// The bad call on an instance prepared in the row's `state`; returns its status.
+    On(fn(&Fmu) -> Status),
+    /// Makes its own calls (instantiation, no component, special resources).
+    Alone(fn() -> Outcome),
+}
+
+/// Generates `ACTION_IDS` and `action(id)` from one list, so that both directions of the
+/// row ↔ action correspondence can be checked (a repeated id is an unreachable pattern).
+macro_rules! actions {
+    ($($id:literal => $action:expr,)*) => {
+        const ACTION_IDS: &[&str] = &[$($id),*];
+
+        fn action(id: &str) -> Option<Action> {
+            match id {
+                $($id => Some($action),)*
+                _ => None,
+            }
+        }
+    };
+}
+
+// ------------------------------------------------------------------ helpers of the actions
+
+/// `fmi2Instantiate` with `opts`; a returned instance is kept for the state checks.
+fn instantiate(opts: Options) -> Outcome {
+    let (c, log) = instantiate_raw(&opts);
+    let entries = log.entries();
+    if c.is_null() {
+        Outcome {
+            returned: Returned::Null,
+            log: entries,
+            fmu: None,
+        }
+    } else {
+        Outcome {
+            returned: Returned::Component,
+            log: entries,
+            fmu: Some(Fmu { c, log, api: api() }),
+        }
+    }
+}
+
+fn with_resources(location: &str) -> Outcome {
+    instantiate(Options {
+        resources: Some(location.into()),
+        ..Options::default()
+    })
+}
+
+/// The default rule base with `edit` applied to its JSON.
+fn rule_base_with(edit: impl FnOnce(&mut serde_json::Value)) -> String {
+    let text = std::fs::read_to_string(repo_root().join("resources/rulebase.json"))
+        .expect("resources/rulebase.json");
+    let mut json: serde_json::Value = serde_json::from_str(&text).expect("valid default");
+    edit(&mut json);
+    serde_json::to_string_pretty(&json).expect("serialize")
+}
+
+fn with_rule_base(name: &str, text: &str) -> Outcome {
+    with_resources(&resources_with_rule_base(name, text))
+}
+
+/// Calls every function taking a component with `c` and asserts each returns fmi2Error.
+fn every_function_refuses(c: Component) -> Outcome {
+    // SAFETY: `c` is NULL or a readable buffer that is not an instance of this FMU.
+    let results = unsafe { call_every_function(c) };
+    let wrong: Vec<_> = results.iter().filter(|(_, s)| *s != ERROR).collect();
+    assert!(wrong.is_empty(), "not fmi2Error: {wrong:?}");
+    Outcome {
+        returned: Returned::Status(ERROR),
+        log: Vec::new(),
+        fmu: None,
+    }
+}
+
+/// A getter or setter called with one NULL array (the vr array or the value array).
+fn null_array(f: &Fmu, function: &str, null_vr: bool) -> Status {
+    let vr: Vr = VR_ACCELERATOR;
+    let vrs: *const Vr = if null_vr { null() } else { &vr };
+    let (mut real, mut int, mut string) = (0.0f64, 0 as c_int, null::<c_char>());
+    // A valid value array exactly when the vr array is the NULL one.
+    fn value<T>(valid: *mut T, null_vr: bool) -> *mut T {
+        if null_vr {
+            valid
+        } else {
+            null_mut()
+        }
+    }
+    let a = f.api;
+    // SAFETY: the non-NULL arrays hold one element; the NULL one is the case under test.
+    unsafe {
+        match function {
+            "fmi2GetReal" => (a.get_real)(f.c, vrs, 1, value(&mut real, null_vr)),
+            "fmi2GetInteger" => (a.get_integer)(f.c, vrs, 1, value(&mut int, null_vr)),
+            "fmi2GetBoolean" => (a.get_boolean)(f.c, vrs, 1, value(&mut int, null_vr)),
+            "fmi2GetString" => (a.get_string)(f.c, vrs, 1, value(&mut string, null_vr)),
+            "fmi2SetReal" => (a.set_real)(f.c, vrs, 1, value(&mut real, null_vr)),
+            "fmi2SetInteger" => (a.set_integer)(f.c, vrs, 1, value(&mut int, null_vr)),
+            "fmi2SetBoolean" => (a.set_boolean)(f.c, vrs, 1, value(&mut int, null_vr)),
+            "fmi2SetString" => (a.set_string)(f.c, vrs, 1, value(&mut string, null_vr)),
+            other => panic!("null_array: no function {other}"),
+        }
+    }
+}
+
+fn get_string(f: &Fmu, vr: Vr) -> Status {
+    let mut s = null::<c_char>();
+    // SAFETY: arrays of one element.
+    unsafe { (f.api.get_string)(f.c, &vr, 1, &mut s) }
+}
+
+fn set_string(f: &Fmu, vr: Vr) -> Status {
+    let text = CString::new("x").unwrap();
+    let s = text.as_ptr();
+    // SAFETY: arrays of one element; `text` outlives the call.
+    unsafe { (f.api.set_string)(f.c, &vr, 1, &s) }
+}
+
+fn set_debug_logging(f: &Fmu, categories: *const *const c_char, n: usize) -> Status {
+    // SAFETY: `categories` holds `n` pointers, or is the NULL under test.
+    unsafe { (f.api.set_debug_logging)(f.c, 1, n, categories) }
+}
+
+fn setup_experiment(f: &Fmu, start: f64, stop: f64) -> Status {
+    // SAFETY: live component.
+    unsafe { (f.api.setup_experiment)(f.c, 0, 0.0, start, 1, stop) }
+}
+
+/// Sets a Real that must be refused (Discard): the variable keeps its value.
+#[track_caller]
+fn refused_real(f: &Fmu, vr: Vr, bad: f64) -> Status {
+    let before = f.real(vr);
+    let s = f.set_real(vr, bad);
+    assert_eq!(
+        f.real(vr).to_bits(),
+        before.to_bits(),
+        "the value was taken"
+    );
+    s
+}
+
+/// Sets a pedal out of range: it must hold the clamped value.
+#[track_caller]
+fn clamped_real(f: &Fmu, vr: Vr, bad: f64, clamped: f64) -> Status {
+    let s = f.set_real(vr, bad);
+    assert_eq!(f.real(vr), clamped, "not clamped");
+    s
+}
+
+/// Parameters set in initialization mode, then fmi2ExitInitializationMode.
+fn exit_with_reals(f: &Fmu, params: &[(Vr, f64)]) -> Status {
+    for &(vr, x) in params {
+        assert_eq!(f.set_real(vr, x), OK, "{}", f.log.dump());
+    }
+    f.exit_init()
+}
+
+fn bad_gear(f: &Fmu) {
+    assert_eq!(f.set_integer(VR_N_RING, 70), OK, "{}", f.log.dump());
+}
+
+/// Something that is readable but not one of the FMU's tagged boxes.
+fn foreign() -> *mut std::ffi::c_void {
+    static BOGUS: [u64; 8] = [0; 8];
+    BOGUS.as_ptr() as *mut std::ffi::c_void
+}
+
+// ------------------------------------------------------------------ serialized states
+
+const VERSION: u32 = 1;
+const OTHER_GUID: &str = "{00000000-0000-0000-0000-000000000000}";
+
+/// The documented byte format (src/fmi/snapshot.rs), rebuilt here to forge valid frames
+/// around a bad field.
+fn frame(guid: &[u8], version: u32, payload: &[u8]) -> Vec<u8> {
+    let mut out = b"HTFMUST\0".to_vec();
+    out.extend_from_slice(&version.to_le_bytes());
+    out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
+    out.extend_from_slice(guid);
+    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(payload);
+    let crc = crc32fast::hash(&out);
+    out.extend_from_slice(&crc.to_le_bytes());
+    out
+}
+
+/// The payload of a valid serialized state.
+fn payload(bytes: &[u8]) -> Vec<u8> {
+    let n = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    bytes[24 + n..bytes.len() - 4].to_vec()
+}
+
+/// A valid serialized state of `f` after one step (asserting the forging helper agrees).
+fn valid_bytes(f: &Fmu) -> Vec<u8> {
+    assert_eq!(f.do_step(0.0, H), OK, "{}", f.log.dump());
+    let bytes = f.state_bytes();
+    assert_eq!(
+        frame(GUID.as_bytes(), VERSION, &payload(&bytes)),
+        bytes,
+        "the test's frame() disagrees with the FMU's format"
+    );
+    bytes
+}
+
+/// fmi2DeSerializeFMUstate of bytes that must be refused: no state is created.
+#[track_caller]
+fn deserialize_refused(f: &Fmu, bytes: &[u8]) -> Status {
+    let before = f.real(VR_WHEEL_SPEED);
+    let mut state: FmuState = null_mut();
+    let s = f.deserialize(bytes, &mut state);
+    assert!(state.is_null(), "a state was created from refused bytes");
+    assert_eq!(f.real(VR_WHEEL_SPEED).to_bits(), before.to_bits());
+    s
+}
+
+fn with_state<R>(f: &Fmu, use_it: impl FnOnce(FmuState) -> R) -> R {
+    let mut state: FmuState = null_mut();
+    assert_eq!(f.get_state(&mut state), OK, "{}", f.log.dump());
+    let r = use_it(state);
+    // A refused call left the instance in Error; freeing is still legal there.
+    assert_eq!(f.free_state(&mut state), OK, "{}", f.log.dump());
+    r
+}
+
+// ------------------------------------------------------------------ the actions
+
+actions! {
+    // fmi2Instantiate
+    "instantiate-null-name" => Action::Alone(|| instantiate(Options { name: None, ..Options::default() })),
+    "instantiate-empty-name" => Action::Alone(|| instantiate(Options { name: Some(String::new()), ..Options::default() })),
+    "instantiate-non-utf8-name" => Action::Alone(|| {
+        let api = api();
+        let log = Box::<Recorder>::default();
+        let callbacks = CallbackFunctions {
+            logger: Some(record_logger),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: &*log as *const Recorder as *mut std::ffi::c_void,
+        };
+        let name = CString::new(vec![0xFFu8, b'x']).unwrap();
+        let guid = CString::new(GUID).unwrap();
+        let res = CString::new(resources_uri()).unwrap();
+        // SAFETY: valid strings and callbacks; a non-UTF-8 name is the case under test.
+        let c = unsafe {
+            (api.instantiate)(name.as_ptr(), CO_SIMULATION, guid.as_ptr(), res.as_ptr(), &callbacks, 0, 1)
+        };
+        assert!(c.is_null(), "instantiated with a non-UTF-8 name");
+        Outcome { returned: Returned::Null, log: log.entries(), fmu: None }
+    }),
+    "instantiate-model-exchange" => Action::Alone(|| instantiate(Options { fmu_type: MODEL_EXCHANGE, ..Options::default() })),
+    "instantiate-unknown-fmutype" => Action::Alone(|| instantiate(Options { fmu_type: 7, ..Options::default() })),
+    "instantiate-null-guid" => Action::Alone(|| instantiate(Options { guid: None, ..Options::default() })),
+    "instantiate-wrong-guid" => Action::Alone(|| instantiate(Options { guid: Some(OTHER_GUID.into()), ..Options::default() })),
+    "instantiate-null-callbacks" => Action::Alone(|| {
+        let name = CString::new("x").unwrap();
+        let guid = CString::new(GUID).unwrap();
+        let res = CString::new(resources_uri()).unwrap();
+        // SAFETY: valid strings; a NULL callbacks pointer is the case under test.
+        let c = unsafe {
+            (api().instantiate)(name.as_ptr(), CO_SIMULATION, guid.as_ptr(), res.as_ptr(), null(), 0, 1)
+        };
+        let returned = if c.is_null() { Returned::Null } else { Returned::Component };
+        Outcome { returned, log: Vec::new(), fmu: None }
+    }),
+    "resources-null" => Action::Alone(|| instantiate(Options { resources: None, ..Options::default() })),
+    "resources-empty" => Action::Alone(|| with_resources("")),
+    "resources-plain-path" => Action::Alone(|| with_resources("/tmp/x/resources")),
+    "resources-http" => Action::Alone(|| with_resources("http://example.com/resources")),
+    "resources-remote-host" => Action::Alone(|| with_resources("file://server/share/resources")),
+    "resources-missing-dir" => Action::Alone(|| {
+        let dir = temp_dir("missing").join("does-not-exist");
+        with_resources(&format!("file://{}", percent_encode_path(&dir)))
+    }),
+    "resources-missing-rulebase" => Action::Alone(|| {
+        let dir = temp_dir("missing-rulebase").join("empty-resources");
+        std::fs::create_dir_all(&dir).unwrap();
+        with_resources(&format!("file://{}", percent_encode_path(&dir)))
+    }),
+    "resources-bad-percent-escape" => Action::Alone(|| {
+        let dir = temp_dir("escape");
+        with_resources(&format!("file://{}/%ZZ/resources", percent_encode_path(&dir)))
+    }),
+    "resources-percent-nul" => Action::Alone(|| {
+        let dir = temp_dir("nul");
+        with_resources(&format!("file://{}/a%00b/resources", percent_encode_path(&dir)))
+    }),
+    "rulebase-syntax-error" => Action::Alone(|| {
+        with_rule_base("syntax", "{\n  \"implication\": \"min\",\n  \"aggregation\": ,\n}\n")
+    }),
+    "rulebase-unknown-term" => Action::Alone(|| {
+        let text = rule_base_with(|j| j["rules"][7]["if"]["brake_rate"] = "quick".into());
+        with_rule_base("unknown-term", &text)
+    }),
+    "rulebase-inverted-universe" => Action::Alone(|| {
+        let text = rule_base_with(|j| j["inputs"][2]["range"] = serde_json::json!([1, 0]));
+        with_rule_base("universe", &text)
+    }),
+    "rulebase-missing-controller-output" => Action::Alone(|| {
+        let default = rule_base_with(|_| {});
+        let renamed = default.replace("\"deceleration\"", "\"retardation\"");
+        let mut out = with_rule_base("no-deceleration", &renamed);
+        let f = out.fmu.take().expect("a valid rule base is accepted at instantiation");
+        assert_eq!(f.setup(0.0, None), OK);
+        assert_eq!(f.enter_init(), OK);
+        let s = f.exit_init();
+        Outcome { returned: Returned::Status(s), log: f.log.entries(), fmu: Some(f) }
+    }),
+
+    // the component
+    "null-component" => Action::Alone(|| every_function_refuses(null_mut())),
+    "foreign-component" => Action::Alone(|| every_function_refuses(foreign())),
+    "free-null-component" => Action::Alone(|| {
+        // SAFETY: NULL must be ignored.
+        unsafe { (api().free_instance)(null_mut()) };
+        Outcome { returned: Returned::Void, log: Vec::new(), fmu: None }
+    }),
+
+    // fmi2SetDebugLogging
+    "debug-logging-unknown-category" => Action::On(|f| {
+        let name = CString::new("logNoSuchThing").unwrap();
+        let names = [name.as_ptr()];
+        set_debug_logging(f, names.as_ptr(), 1)
+    }),
+    "debug-logging-null-categories" => Action::On(|f| set_debug_logging(f, null(), 1)),
+    "debug-logging-null-category" => Action::On(|f| {
+        let names = [null::<c_char>()];
+        set_debug_logging(f, names.as_ptr(), 1)
+    }),
+
+    // fmi2SetupExperiment
+    "setup-nan-start" => Action::On(|f| setup_experiment(f, f64::NAN, 1.0)),
+    "setup-huge-start" => Action::On(|f| setup_experiment(f, -1e300, 1.0)),
+    "setup-infinite-stop" => Action::On(|f| setup_experiment(f, 0.0, f64::INFINITY)),
+    "setup-stop-before-start" => Action::On(|f| setup_experiment(f, 1.0, 0.5)),
+    "setup-in-step-complete" => Action::On(|f| f.setup(0.0, None)),
+
+    // initialization
+    "enter-init-twice" => Action::On(|f| f.enter_init()),
+    "exit-init-before-enter" => Action::On(|f| f.exit_init()),
+    "exit-init-gear-geometry" => Action::On(|f| {
+        bad_gear(f);
+        f.exit_init()
+    }),
+    "get-in-init-gear-geometry" => Action::On(|f| {
+        bad_gear(f);
+        f.get_reals(&[VR_WHEEL_SPEED]).0
+    }),
+    "exit-init-max-below-idle" => Action::On(|f| exit_with_reals(f, &[(225, 1.0)])),
+    "exit-init-rate-filter-too-long" => Action::On(|f| exit_with_reals(f, &[(235, 10.0)])),
+
+    // NULL arrays
+    "get-real-null-vr" => Action::On(|f| null_array(f, "fmi2GetReal", true)),
+    "get-real-null-value" => Action::On(|f| null_array(f, "fmi2GetReal", false)),
+    "get-integer-null-vr" => Action::On(|f| null_array(f, "fmi2GetInteger", true)),
+    "get-integer-null-value" => Action::On(|f| null_array(f, "fmi2GetInteger", false)),
+    "get-boolean-null-vr" => Action::On(|f| null_array(f, "fmi2GetBoolean", true)),
+    "get-boolean-null-value" => Action::On(|f| null_array(f, "fmi2GetBoolean", false)),
+    "get-string-null-vr" => Action::On(|f| null_array(f, "fmi2GetString", true)),
+    "get-string-null-value" => Action::On(|f| null_array(f, "fmi2GetString", false)),
+    "set-real-null-vr" => Action::On(|f| null_array(f, "fmi2SetReal", true)),
+    "set-real-null-value" => Action::On(|f| null_array(f, "fmi2SetReal", false)),
+    "set-integer-null-vr" => Action::On(|f| null_array(f, "fmi2SetInteger", true)),
+    "set-integer-null-value" => Action::On(|f| null_array(f, "fmi2SetInteger", false)),
+    "set-boolean-null-vr" => Action::On(|f| null_array(f, "fmi2SetBoolean", true)),
+    "set-boolean-null-value" => Action::On(|f| null_array(f, "fmi2SetBoolean", false)),
+    "set-string-null-vr" => Action::On(|f| null_array(f, "fmi2SetString", true)),
+    "set-string-null-value" => Action::On(|f| null_array(f, "fmi2SetString", false)),
+
+    // unknown value references
+    "get-real-unknown-vr" => Action::On(|f| f.get_reals(&[9999]).0),
+    "get-integer-unknown-vr" => Action::On(|f| f.get_integer(9999).0),
+    "get-boolean-unknown-vr" => Action::On(|f| f.get_boolean(9999).0),
+    "get-string-unknown-vr" => Action::On(|f| get_string(f, 9999)),
+    "set-real-unknown-vr" => Action::On(|f| f.set_real(4242, 0.0)),
+    "set-integer-unknown-vr" => Action::On(|f| f.set_integer(4242, 0)),
+    "set-boolean-unknown-vr" => Action::On(|f| f.set_boolean(4242, true)),
+    "set-string-unknown-vr" => Action::On(|f| set_string(f, 4242)),
+
+    // wrong variable type
+    "get-real-of-integer" => Action::On(|f| f.get_reals(&[VR_N_SUN]).0),
+    "get-real-of-enumeration" => Action::On(|f| f.get_reals(&[115]).0),
+    "get-integer-of-real" => Action::On(|f| f.get_integer(VR_ACCELERATOR).0),
+    "get-boolean-of-real" => Action::On(|f| f.get_boolean(VR_WHEEL_SPEED).0),
+    "get-string-of-real" => Action::On(|f| get_string(f, VR_ACCELERATOR)),
+    "set-real-of-integer" => Action::On(|f| f.set_real(VR_N_SUN, 40.0)),
+    "set-real-of-boolean" => Action::On(|f| f.set_real(VR_IGNITION, 1.0)),
+    "set-integer-of-real" => Action::On(|f| f.set_integer(VR_ACCELERATOR, 1)),
+    "set-boolean-of-real" => Action::On(|f| f.set_boolean(VR_ACCELERATOR, true)),
+    "set-string-of-boolean" => Action::On(|f| set_string(f, VR_IGNITION)),
+
+    // values
+    "set-real-nan-input" => Action::On(|f| {
+        assert_eq!(f.set_real(VR_ACCELERATOR, 0.3), OK);
+        refused_real(f, VR_ACCELERATOR, f64::NAN)
+    }),
+    "set-real-inf-input" => Action::On(|f| refused_real(f, 8, f64::INFINITY)),
+    "set-real-nan-parameter" => Action::On(|f| refused_real(f, VR_ENGINE_J, f64::NAN)),
+    "set-real-neg-inf-parameter" => Action::On(|f| refused_real(f, VR_VEHICLE_J, f64::NEG_INFINITY)),
+    "set-real-pedal-above-max" => Action::On(|f| clamped_real(f, VR_ACCELERATOR, 1.5, 1.0)),
+    "set-real-pedal-below-min" => Action::On(|f| {
+        assert_eq!(f.set_real(VR_BRAKE, 0.4), OK);
+        clamped_real(f, VR_BRAKE, -0.2, 0.0)
+    }),
+    "set-real-parameter-below-min" => Action::On(|f| refused_real(f, VR_ENGINE_J, -1.0)),
+    "set-real-parameter-above-max" => Action::On(|f| refused_real(f, 237, 2.0)),
+    "set-integer-parameter-below-min" => Action::On(|f| {
+        let s = f.set_integer(VR_N_SUN, 0);
+        assert_eq!(f.get_integer(VR_N_SUN), (OK, 39), "the value was taken");
+        s
+    }),
+    "set-real-huge-load" => Action::On(|f| {
+        assert_eq!(f.set_real(8, 1e300), OK, "a finite load without a range is taken");
+        f.do_step(0.0, H)
+    }),
+
+    // what may be set when
+    "set-real-output" => Action::On(|f| f.set_real(VR_WHEEL_SPEED, 1.0)),
+    "set-boolean-output" => Action::On(|f| f.set_boolean(121, true)),
+    "set-integer-output" => Action::On(|f| f.set_integer(116, 3)),
+    "set-real-calculated-parameter" => Action::On(|f| f.set_real(VR_K_SUN, 0.5)),
+    "set-real-fixed-after-init" => Action::On(|f| f.set_real(VR_ENGINE_J, 0.02)),
+    "set-integer-fixed-after-init" => Action::On(|f| f.set_integer(VR_N_SUN, 40)),
+
+    // wrong state
+    "get-real-before-init" => Action::On(|f| f.get_reals(&[VR_WHEEL_SPEED]).0),
+    "do-step-before-init" => Action::On(|f| f.do_step(0.0, H)),
+    "do-step-in-init" => Action::On(|f| f.do_step(0.0, H)),
+    "do-step-after-terminate" => Action::On(|f| f.do_step(H, H)),
+    "do-step-after-error" => Action::On(|f| f.do_step(0.0, H)),
+    "set-real-after-terminate" => Action::On(|f| f.set_real(VR_ACCELERATOR, 0.5)),
+    "set-boolean-after-error" => Action::On(|f| f.set_boolean(VR_IGNITION, false)),
+    "terminate-before-init" => Action::On(|f| f.terminate()),
+    "terminate-twice" => Action::On(|f| f.terminate()),
+    "terminate-after-error" => Action::On(|f| f.terminate()),
+    "status-before-init" => Action::On(|f| f.real_status(LAST_SUCCESSFUL_TIME).0),
+    "status-after-error" => Action::On(|f| f.boolean_status(TERMINATED).0),
+
+    // fmi2DoStep arguments
+    "do-step-wrong-time" => Action::On(|f| {
+        assert_eq!(f.do_step(0.0, 0.1), OK);
+        f.do_step(0.3, 0.1)
+    }),
+    "do-step-nan-time" => Action::On(|f| f.do_step(f64::NAN, H)),
+    "do-step-zero-step" => Action::On(|f| f.do_step(0.0, 0.0)),
+    "do-step-negative-step" => Action::On(|f| f.do_step(0.0, -0.1)),
+    "do-step-infinite-step" => Action::On(|f| f.do_step(0.0, f64::INFINITY)),
+    "do-step-past-stop-time" => Action::On(|f| f.do_step(0.0, 1.0)),
+    "do-step-too-long" => Action::On(|f| f.do_step(0.0, 1e9)),
+    "do-step-beyond-max-time" => Action::On(|f| f.do_step(0.0, 2e10)),
+    "cancel-step" => Action::On(|f| {
+        assert_eq!(f.do_step(0.0, H), OK);
+        f.cancel_step()
+    }),
+
+    // status queries
+    "get-status-unprovided" => Action::On(|f| {
+        let mut v: Status = -1;
+        // SAFETY: live component; `v` writable.
+        unsafe { (f.api.get_status)(f.c, DO_STEP_STATUS, &mut v) }
+    }),
+    "get-real-status-wrong-kind" => Action::On(|f| f.real_status(PENDING_STATUS).0),
+    "get-boolean-status-unknown-kind" => Action::On(|f| f.boolean_status(17).0),
+    "get-integer-status-null-value" => Action::On(|f| {
+        // SAFETY: live component; the NULL value pointer is the case under test.
+        unsafe { (f.api.get_integer_status)(f.c, DO_STEP_STATUS, null_mut()) }
+    }),
+
+    // unsupported functions
+    "directional-derivative" => Action::On(|f| {
+        let (unknown, known) = ([VR_WHEEL_SPEED], [VR_ACCELERATOR]);
+        let (dv_known, mut dv_unknown) = ([1.0], [0.0]);
+        // SAFETY: arrays of one element each.
+        unsafe {
+            (f.api.get_directional_derivative)(f.c, unknown.as_ptr(), 1, known.as_ptr(), 1, dv_known.as_ptr(), dv_unknown.as_mut_ptr())
+        }
+    }),
+    "set-real-input-derivatives" => Action::On(|f| {
+        let (vr, order, value) = (VR_ACCELERATOR, 1 as c_int, 0.1);
+        // SAFETY: arrays of one element each.
+        unsafe { (f.api.set_real_input_derivatives)(f.c, &vr, 1, &order, &value) }
+    }),
+    "get-real-output-derivatives" => Action::On(|f| {
+        let (vr, order, mut value) = (VR_WHEEL_SPEED, 1 as c_int, 0.0);
+        // SAFETY: arrays of one element each.
+        unsafe { (f.api.get_real_output_derivatives)(f.c, &vr, 1, &order, &mut value) }
+    }),
+
+    // FMU state pointers
+    "get-fmu-state-null" => Action::On(|f| {
+        // SAFETY: live component; the NULL slot is the case under test.
+        unsafe { (f.api.get_fmu_state)(f.c, null_mut()) }
+    }),
+    "get-fmu-state-foreign-slot" => Action::On(|f| {
+        let mut slot = foreign();
+        f.get_state(&mut slot)
+    }),
+    "set-fmu-state-null" => Action::On(|f| f.set_state(null_mut())),
+    "set-fmu-state-foreign" => Action::On(|f| f.set_state(foreign())),
+    "free-fmu-state-null" => Action::On(|f| {
+        // SAFETY: live component; the NULL slot is the case under test.
+        unsafe { (f.api.free_fmu_state)(f.c, null_mut()) }
+    }),
+    "free-fmu-state-foreign" => Action::On(|f| {
+        let mut slot = foreign();
+        f.free_state(&mut slot)
+    }),
+    "serialized-size-null-state" => Action::On(|f| {
+        let mut size = 0usize;
+        // SAFETY: live component; the NULL state is the case under test.
+        unsafe { (f.api.serialized_fmu_state_size)(f.c, null_mut(), &mut size) }
+    }),
+    "serialized-size-null-size" => Action::On(|f| with_state(f, |state| {
+        // SAFETY: live component and state; the NULL size is the case under test.
+        unsafe { (f.api.serialized_fmu_state_size)(f.c, state, null_mut()) }
+    })),
+    "serialize-null-state" => Action::On(|f| {
+        let mut buffer = [0 as c_char; 16];
+        // SAFETY: live component; the NULL state is the case under test.
+        unsafe { (f.api.serialize_fmu_state)(f.c, null_mut(), buffer.as_mut_ptr(), buffer.len()) }
+    }),
+    "serialize-null-buffer" => Action::On(|f| with_state(f, |state| {
+        let size = f.serialize(state).len();
+        // SAFETY: live component and state; the NULL buffer is the case under test.
+        unsafe { (f.api.serialize_fmu_state)(f.c, state, null_mut(), size) }
+    })),
+    "serialize-small-buffer" => Action::On(|f| with_state(f, |state| {
+        let mut buffer = [0 as c_char; 10];
+        // SAFETY: live component and state; `buffer` holds the 10 bytes passed.
+        unsafe { (f.api.serialize_fmu_state)(f.c, state, buffer.as_mut_ptr(), buffer.len()) }
+    })),
+    "deserialize-null-bytes" => Action::On(|f| {
+        let mut state: FmuState = null_mut();
+        // SAFETY: live component; the NULL bytes are the case under test.
+        unsafe { (f.api.deserialize_fmu_state)(f.c, null(), 100, &mut state) }
+    }),
+    "deserialize-null-slot" => Action::On(|f| {
+        let bytes = f.state_bytes();
+        // SAFETY: live component; `bytes` readable; the NULL slot is the case under test.
+        unsafe { (f.api.deserialize_fmu_state)(f.c, bytes.as_ptr() as *const c_char, bytes.len(), null_mut()) }
+    }),
+    "deserialize-foreign-slot" => Action::On(|f| {
+        let bytes = f.state_bytes();
+        let mut slot = foreign();
+        f.deserialize(&bytes, &mut slot)
+    }),
+
+    // FMU state bytes
+    "deserialize-bad-magic" => Action::On(|f| {
+        let mut bytes = valid_bytes(f);
+        bytes[..8].copy_from_slice(b"OTHERFMU");
+        deserialize_refused(f, &bytes)
+    }),
+    "deserialize-wrong-version" => Action::On(|f| {
+        let bytes = frame(GUID.as_bytes(), 99, &payload(&valid_bytes(f)));
+        deserialize_refused(f, &bytes)
+    }),
+    "deserialize-wrong-guid" => Action::On(|f| {
+        let bytes = frame(OTHER_GUID.as_bytes(), VERSION, &payload(&valid_bytes(f)));
+        deserialize_refused(f, &bytes)
+    }),
+    "deserialize-bad-checksum" => Action::On(|f| {
+        let mut bytes = valid_bytes(f);
+        let middle = bytes.len() / 2;
+        bytes[middle] ^= 0x10;
+        deserialize_refused(f, &bytes)
+    }),
+    "deserialize-truncated" => Action::On(|f| {
+        let bytes = valid_bytes(f);
+        deserialize_refused(f, &bytes[..bytes.len() / 2])
+    }),
+    "deserialize-empty" => Action::On(|f| deserialize_refused(f, &[])),
+    "deserialize-too-long" => Action::On(|f| {
+        let mut bytes = valid_bytes(f);
+        bytes.extend_from_slice(&[0, 1, 2]);
+        deserialize_refused(f, &bytes)
+    }),
+    "deserialize-bad-payload" => Action::On(|f| {
+        let garbage = vec![0xFF; payload(&valid_bytes(f)).len()];
+        deserialize_refused(f, &frame(GUID.as_bytes(), VERSION, &garbage))
+    }),
+    "deserialize-fatal-state" => Action::On(|f| {
+        let mut forged = payload(&valid_bytes(f));
+        // The snapshot starts with the FMI state, a postcard enum tag: 7 = Fatal.
+        assert_eq!(forged[0], 2, "the payload does not start with StepComplete's tag");
+        forged[0] = 7;
+        deserialize_refused(f, &frame(GUID.as_bytes(), VERSION, &forged))
+    }),
+}
+
+// ------------------------------------------------------------------ the driver
+
+const STATES: &[&str] = &[
+    "none",
+    "Instantiated",
+    "InitializationMode",
+    "StepComplete",
+    "Terminated",
+    "Error",
+];
+
+/// A fresh instance in `row.state`, its log cleared.
+fn prepare(row: &Row) -> Fmu {
+    let f = Fmu::new(&row.id);
+    let ok = |s: Status, what: &str| assert_eq!(s, OK, "preparing: {what}\n{}", f.log.dump());
+    if row.state != "Instantiated" {
+        ok(f.setup(0.0, row.stop_time), "fmi2SetupExperiment");
+        ok(f.enter_init(), "fmi2EnterInitializationMode");
+    }
+    if !matches!(row.state.as_str(), "Instantiated" | "InitializationMode") {
+        ok(f.exit_init(), "fmi2ExitInitializationMode");
+    }
+    match row.state.as_str() {
+        "Terminated" => {
+            ok(f.do_step(0.0, H), "fmi2DoStep");
+            ok(f.terminate(), "fmi2Terminate");
+        }
+        "Error" => assert_eq!(f.cancel_step(), ERROR, "preparing the Error state"),
+        _ => {}
+    }
+    f.log.clear();
+    f
+}
+
+/// Asserts the instance is still in `state`: a call legal there (and, where possible, only
+/// there) succeeds and the instance goes on normally.
+fn assert_still_in(f: &Fmu, state: &str) {
+    let ok =
+        |s: Status, what: &str| assert_eq!(s, OK, "{what} after the bad call:\n{}", f.log.dump());
+    match state {
+        "Instantiated" => {
+            ok(f.setup(0.0, None), "fmi2SetupExperiment");
+            ok(f.enter_init(), "fmi2EnterInitializationMode");
+            ok(f.exit_init(), "fmi2ExitInitializationMode");
+            ok(f.do_step(0.0, H), "fmi2DoStep");
+        }
+        "InitializationMode" => {
+            ok(f.exit_init(), "fmi2ExitInitializationMode");
+            ok(f.do_step(0.0, H), "fmi2DoStep");
+        }
+        "StepComplete" => {
+            let (s, t) = f.real_status(LAST_SUCCESSFUL_TIME);
+            ok(s, "fmi2GetRealStatus");
+            ok(f.do_step(t, H), "fmi2DoStep");
+        }
+        other => panic!("no 'unchanged' check for state {other}"),
+    }
+}
+
+/// Asserts the instance is in the Error state: stepping is refused as illegal there, and
+/// fmi2Reset brings it back to Instantiated (fmi2SetupExperiment is legal only there).
+/// Initialization is not retried: with a bad rule base it fails again, as it should.
+fn assert_in_error(f: &Fmu) {
+    f.log.clear();
+    assert_eq!(f.do_step(0.0, H), ERROR, "fmi2DoStep in the Error state");
+    f.log
+        .expect(ERROR, &["fmi2DoStep is not allowed in state Error"]);
+    let ok = |s: Status, what: &str| assert_eq!(s, OK, "{what}:\n{}", f.log.dump());
+    ok(f.reset(), "fmi2Reset");
+    ok(f.setup(0.0, None), "fmi2SetupExperiment after fmi2Reset");
+    ok(
+        f.enter_init(),
+        "fmi2EnterInitializationMode after fmi2Reset",
+    );
+}
+
+fn category_of(status: Status) -> &'static str {
+    match status {
+        WARNING => "logStatusWarning",
+        DISCARD => "logStatusDiscard",
+        ERROR => "logStatusError",
+        FATAL => "logStatusFatal",
+        _ => "logEvents",
+    }
+}
+
+fn check_row(row: &Row) -> Result<(), String> {
+    let act = action(&row.id).ok_or("no action in tests/bad_inputs.rs")?;
+    if !STATES.contains(&row.state.as_str()) {
+        return Err(format!("unknown state {:?}", row.state));
+    }
+    let outcome = match act {
+        Action::On(call) => {
+            if row.state == "none" {
+                return Err("an action on an instance needs a state".into());
+            }
+            let f = prepare(row);
+            let s = call(&f);
+            Outcome {
+                returned: Returned::Status(s),
+                log: f.log.entries(),
+                fmu: Some(f),
+            }
+        }
+        Action::Alone(call) => call(),
+    };
+    let dump = || {
+        outcome
+            .log
+            .iter()
+            .map(|e| format!("  [{} {}] {}", e.status, e.category, e.message))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+
+    let returned = outcome.returned.name();
+    if returned != row.status {
+        return Err(format!(
+            "returned {returned}, the table says {}; logged:\n{}",
+            row.status,
+            dump()
+        ));
+    }
+
+    let problems: Vec<&LogEntry> = outcome.log.iter().filter(|e| e.status != OK).collect();
+    if row.message.is_empty() {
+        if !problems.is_empty() {
+            return Err(format!("expected no message; logged:\n{}", dump()));
+        }
+    } else {
+        let status = match &outcome.returned {
+            Returned::Status(s) => *s,
+            _ => ERROR,
+        };
+        let found = outcome
+            .log
+            .iter()
+            .find(|e| e.status == status && e.message.contains(&row.message));
+        match found {
+            None => {
+                return Err(format!(
+                    "no message with status {} containing {:?}; logged:\n{}",
+                    status_name(status),
+                    row.message,
+                    dump()
+                ))
+            }
+            Some(e) if e.category != category_of(status) => {
+                return Err(format!("message logged in category {}", e.category))
+            }
+            Some(_) => {}
+        }
+    }
+
+    match (row.after.as_str(), &outcome.fmu) {
+        ("no instance", None) => {}
+        ("no instance", Some(_)) => return Err("an instance was created".into()),
+        (_, None) => return Err(format!("after {:?} needs an instance", row.after)),
+        ("Error state", Some(f)) => assert_in_error(f),
+        (
+            "unchanged" | "unchanged, value not taken" | "unchanged, clamped value taken",
+            Some(f),
+        ) => assert_still_in(f, &row.state),
+        (other, _) => return Err(format!("unknown 'after' {other:?}")),
+    }
+    Ok(())
+}
+
+fn load_table() -> Table {
+    let path = repo_root().join(TABLE);
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    toml::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn every_row_of_the_bad_input_table() {
+    let table = load_table();
+    let mut failures = Vec::new();
+
+    let mut ids = HashSet::new();
+    for row in &table.row {
+        if !ids.insert(row.id.as_str()) {
+            failures.push(format!("{}: duplicate id", row.id));
+        }
+        for (field, value) in [
+            ("function", &row.function),
+            ("argument", &row.argument),
+            ("input", &row.input),
+        ] {
+            if value.trim().is_empty() {
+                failures.push(format!("{}: empty {field}", row.id));
+            }
+        }
+    }
+    for id in ACTION_IDS {
+        if !ids.contains(id) {
+            failures.push(format!("{id}: an action without a row in {TABLE}"));
+        }
+    }
+
+    for row in &table.row {
+        match catch_unwind(AssertUnwindSafe(|| check_row(row))) {
+            Ok(Ok(())) => {}
+            Ok(Err(e)) => failures.push(format!("{}: {e}", row.id)),
+            Err(payload) => {
+                let text = payload
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_default();
+                failures.push(format!("{}: panicked: {text}", row.id));
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {} rows failed:\n{}",
+        failures.len(),
+        table.row.len(),
+        failures.join("\n")
+    );
+}
