@@ -103,6 +103,9 @@ struct CRule {
     ops: (u32, u32),
     cons: (u32, u32),
     weight: f64,
+    /// The condition is a plain AND of clauses (`Load`… then at most one `Min`): its strength
+    /// is the smallest membership, found without the stack and ending at the first 0.
+    and_of_loads: bool,
 }
 
 /// One aggregated piece: a polynomial in `t = x - x0` on `[x0, x1]`.
@@ -288,10 +291,18 @@ impl Engine {
                 cons.push((oi as u32, (v.offset + tj) as u32));
                 per_output_cons[oi] += 1;
             }
+            let body = &ops[o0 as usize..];
+            let loads = body.iter().filter(|op| matches!(op, Op::Load(_))).count();
+            let and_of_loads = match body {
+                [Op::Load(_)] => true,
+                [.., Op::Min(n)] => *n as usize == loads && loads + 1 == body.len(),
+                _ => false,
+            };
             rules.push(CRule {
                 ops: (o0, ops.len() as u32),
                 cons: (c0, cons.len() as u32),
                 weight: r.weight,
+                and_of_loads,
             });
         }
 
@@ -475,6 +486,43 @@ impl Engine {
         self.s.strengths.iter_mut().for_each(|s| *s = 0.0);
     }
 
+    /// Runs a compiled condition on the value stack; its strength ends up in `stack[0]`.
+    fn run_stack(ops: &[Op], s: &mut Scratch) {
+        let mut sp = 0usize;
+        for op in ops {
+            match *op {
+                Op::Load(i) => {
+                    s.stack[sp] = s.mu[i as usize];
+                    sp += 1;
+                }
+                Op::Not => s.stack[sp - 1] = 1.0 - s.stack[sp - 1],
+                Op::Min(n) => {
+                    let b = sp - n as usize;
+                    // Memberships are never NaN: plain comparisons suffice.
+                    let mut m = s.stack[b];
+                    for &x in &s.stack[b + 1..sp] {
+                        if x < m {
+                            m = x;
+                        }
+                    }
+                    s.stack[b] = m;
+                    sp = b + 1;
+                }
+                Op::Max(n) => {
+                    let b = sp - n as usize;
+                    let mut m = s.stack[b];
+                    for &x in &s.stack[b + 1..sp] {
+                        if x > m {
+                            m = x;
+                        }
+                    }
+                    s.stack[b] = m;
+                    sp = b + 1;
+                }
+            }
+        }
+    }
+
     /// Evaluate the rule base for crisp `inputs` (in [`Engine::input_names`]
     /// order), writing the crisp outputs to `outputs`.
     ///
@@ -526,38 +574,24 @@ impl Engine {
             s.rule_act_len.iter_mut().for_each(|l| *l = 0);
         }
         for (ri, r) in self.rules.iter().enumerate() {
-            let mut sp = 0usize;
-            for op in &self.ops[r.ops.0 as usize..r.ops.1 as usize] {
-                match *op {
-                    Op::Load(i) => {
-                        s.stack[sp] = s.mu[i as usize];
-                        sp += 1;
-                    }
-                    Op::Not => s.stack[sp - 1] = 1.0 - s.stack[sp - 1],
-                    Op::Min(n) => {
-                        let b = sp - n as usize;
-                        // Memberships are never NaN: plain comparisons suffice.
-                        let mut m = s.stack[b];
-                        for &x in &s.stack[b + 1..sp] {
-                            if x < m {
-                                m = x;
+            let ops = &self.ops[r.ops.0 as usize..r.ops.1 as usize];
+            if r.and_of_loads {
+                // Memberships are never NaN, and min stops falling at 0.
+                let mut m = f64::INFINITY;
+                for op in ops {
+                    if let Op::Load(i) = *op {
+                        let x = s.mu[i as usize];
+                        if x < m {
+                            m = x;
+                            if m <= 0.0 {
+                                break;
                             }
                         }
-                        s.stack[b] = m;
-                        sp = b + 1;
-                    }
-                    Op::Max(n) => {
-                        let b = sp - n as usize;
-                        let mut m = s.stack[b];
-                        for &x in &s.stack[b + 1..sp] {
-                            if x > m {
-                                m = x;
-                            }
-                        }
-                        s.stack[b] = m;
-                        sp = b + 1;
                     }
                 }
+                s.stack[0] = m;
+            } else {
+                Self::run_stack(ops, s);
             }
             let w = r.weight * s.stack[0];
             s.strengths[ri] = w;

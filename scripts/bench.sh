@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# All benchmarks in one run, side by side on this machine, then one table (printed, and written
+# into docs/PERFORMANCE.md between its bench markers):
+#   FLC (criterion) vs fuzzylite 6 (default resolution and 1000) vs scikit-fuzzy on the same
+#   10,000 inputs; DoStep+GetReal through the packed .so (criterion); the 100 s drive natively
+#   and through fmpy against a trivial FMU; scaling with communication step, internal step,
+#   controller period and number of instances.
+# Installs what it needs: Debian's fuzzylite packages (apt-get), the project's .venv.
+# Takes about 10 minutes. Run it on a quiet machine: timings are medians, not magic.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+step() { printf '\n==> %s\n' "$*"; }
+target="${CARGO_TARGET_DIR:-$root/target}"
+work="$target/bench"
+mkdir -p "$work"
+
+step "Dependencies (fuzzylite from Debian, .venv)"
+if [ ! -e /usr/include/fl/Headers.h ] || ! command -v g++ >/dev/null; then
+  sudo_="" ; [ "$(id -u)" = 0 ] || sudo_="sudo"
+  DEBIAN_FRONTEND=noninteractive $sudo_ apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo_ apt-get install -y -q fuzzylite libfuzzylite-dev g++
+fi
+bash scripts/venv.sh
+py="$root/.venv/bin/python"
+
+step "Pack the FMU"
+bash scripts/pack.sh
+cargo build --quiet --release -p fuzzy --bin flc-eval
+
+step "Machine"
+"$py" - "$work/machine.json" <<'PY'
+import datetime, json, os, subprocess, sys
+import fmpy, skfuzzy
+cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
+fl = subprocess.run(["dpkg-query", "-W", "-f=${Version}", "libfuzzylite-dev"], capture_output=True, text=True).stdout
+md = fmpy.read_model_description("target/fmu/HybridTransmission.fmu")
+json.dump({"date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+           "cpu": cpu, "cores": os.cpu_count(), "load": open("/proc/loadavg").read().split()[0],
+           "rustc": subprocess.run(["rustc", "--version"], capture_output=True, text=True).stdout.strip(),
+           "fuzzylite": fl or "?", "skfuzzy": skfuzzy.__version__, "rulebase": "resources/rulebase.json",
+           "real_outputs": sum(v.causality == "output" and v.type == "Real" for v in md.modelVariables)},
+          open(sys.argv[1], "w"))
+PY
+cat "$work/machine.json"; echo
+
+step "FLC inputs and exact outputs (flc-eval)"
+"$py" bench/flc_inputs.py resources/rulebase.json 10000 "$work/flc_inputs.csv"
+"$target/release/flc-eval" -q resources/rulebase.json < "$work/flc_inputs.csv" > "$work/flc_exact.csv"
+
+step "fuzzylite (C++), same inputs"
+"$py" bench/fuzzylite/rulebase_to_fll.py resources/rulebase.json > "$work/rulebase.fll"
+g++ -O2 -std=c++11 -o "$work/flc_fuzzylite" bench/fuzzylite/flc_fuzzylite.cpp -lfuzzylite
+"$work/flc_fuzzylite" "$work/rulebase.fll" "$work/flc_inputs.csv" "$work/fuzzylite_100.csv" 100 11 | tee "$work/fuzzylite_100.json"
+"$work/flc_fuzzylite" "$work/rulebase.fll" "$work/flc_inputs.csv" "$work/fuzzylite_1000.csv" 1000 5 | tee "$work/fuzzylite_1000.json"
+
+step "scikit-fuzzy, first 100 of the same inputs"
+"$py" bench/skfuzzy_bench.py resources/rulebase.json "$work/flc_inputs.csv" "$work/flc_exact.csv" 100 1001 "$work/skfuzzy.json"
+cat "$work/skfuzzy.json"; echo
+
+step "criterion: FLC"
+HT_FLC_INPUTS="$work/flc_inputs.csv" cargo bench --quiet -p fuzzy --bench flc
+
+step "criterion: the packed FMU through its C ABI"
+cargo bench --quiet --bench fmu 2>&1 | tee "$work/bench_fmu.log"
+
+step "fmpy: 100 s drive, ours vs a trivial FMU"
+"$py" bench/fmpy_bench.py target/fmu/HybridTransmission.fmu "$work/fmpy" "$work/fmpy.json"
+cat "$work/fmpy.json"; echo
+
+step "Table"
+"$py" bench/report.py "$target/criterion" "$work" --write docs/PERFORMANCE.md
