@@ -312,13 +312,7 @@ actions! {
     "instantiate-non-utf8-name" => Action::Alone(|| {
         let api = api();
         let log = Box::<Recorder>::default();
-        let callbacks = CallbackFunctions {
-            logger: Some(record_logger),
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: &*log as *const Recorder as *mut std::ffi::c_void,
-        };
+        let callbacks = recording_callbacks(&log);
         let name = CString::new(vec![0xFFu8, b'x']).unwrap();
         let guid = CString::new(GUID).unwrap();
         let res = CString::new(resources_uri()).unwrap();

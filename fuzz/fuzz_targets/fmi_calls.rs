@@ -14,11 +14,11 @@
 #![no_main]
 
 use ht_fuzz::*;
+use hybrid_transmission::binding::Adapter;
 use hybrid_transmission::ffi::*;
 use hybrid_transmission::fmi::variables::{
     lookup, Causality, VarDef, VarType, Variability, GUID, LOG_CATEGORIES, VARIABLES,
 };
-use hybrid_transmission::binding::Adapter;
 use hybrid_transmission::fmi::Slave;
 use libfuzzer_sys::fuzz_target;
 use std::ffi::{c_char, c_int, c_void, CString};
@@ -523,36 +523,15 @@ impl<'s> Harness<'s> {
                 // SAFETY: arrays of n elements, or NULL (refused).
                 let s = unsafe {
                     match ty {
-                        VarType::Real => fmi2GetReal(
-                            c,
-                            vr_p,
-                            n,
-                            if out_null {
-                                null_mut()
-                            } else {
-                                reals.as_mut_ptr()
-                            },
-                        ),
-                        VarType::Integer => fmi2GetInteger(
-                            c,
-                            vr_p,
-                            n,
-                            if out_null {
-                                null_mut()
-                            } else {
-                                ints.as_mut_ptr()
-                            },
-                        ),
-                        VarType::Boolean => fmi2GetBoolean(
-                            c,
-                            vr_p,
-                            n,
-                            if out_null {
-                                null_mut()
-                            } else {
-                                ints.as_mut_ptr()
-                            },
-                        ),
+                        VarType::Real => {
+                            fmi2GetReal(c, vr_p, n, or_null(out_null, reals.as_mut_ptr()))
+                        }
+                        VarType::Integer => {
+                            fmi2GetInteger(c, vr_p, n, or_null(out_null, ints.as_mut_ptr()))
+                        }
+                        VarType::Boolean => {
+                            fmi2GetBoolean(c, vr_p, n, or_null(out_null, ints.as_mut_ptr()))
+                        }
                     }
                 };
                 self.check(inst, &what, s, errors, expected, false);
@@ -1050,3 +1029,12 @@ fuzz_target!(|data: &[u8]| {
 
 // The declared variables must stay in the range `Vr::Declared` can address.
 const _: () = assert!(VARIABLES.len() < 240);
+
+/// `p`, or NULL when the call is to pass a NULL output array.
+fn or_null<T>(null: bool, p: *mut T) -> *mut T {
+    if null {
+        null_mut()
+    } else {
+        p
+    }
+}

@@ -376,17 +376,22 @@ pub struct Fmu {
     pub api: &'static Api,
 }
 
-/// Calls `fmi2Instantiate`; returns the component (possibly NULL) and the recorder.
-pub fn instantiate_raw(opts: &Options) -> (Component, Box<Recorder>) {
-    let api = api();
-    let log = Box::<Recorder>::default();
-    let callbacks = CallbackFunctions {
+/// Callbacks that log into `log` (which must outlive the instance), no allocator.
+pub fn recording_callbacks(log: &Recorder) -> CallbackFunctions {
+    CallbackFunctions {
         logger: Some(record_logger),
         allocate_memory: None,
         free_memory: None,
         step_finished: None,
-        component_environment: &*log as *const Recorder as *mut c_void,
-    };
+        component_environment: log as *const Recorder as *mut c_void,
+    }
+}
+
+/// Calls `fmi2Instantiate`; returns the component (possibly NULL) and the recorder.
+pub fn instantiate_raw(opts: &Options) -> (Component, Box<Recorder>) {
+    let api = api();
+    let log = Box::<Recorder>::default();
+    let callbacks = recording_callbacks(&log);
     let name = opts.name.as_deref().map(|s| CString::new(s).unwrap());
     let guid = opts.guid.as_deref().map(|s| CString::new(s).unwrap());
     let res = opts.resources.as_deref().map(|s| CString::new(s).unwrap());
