@@ -16,11 +16,7 @@ work="$target/bench"
 mkdir -p "$work"
 
 step "Dependencies (fuzzylite from Debian, .venv)"
-if [ ! -e /usr/include/fl/Headers.h ] || ! command -v g++ >/dev/null; then
-  sudo_="" ; [ "$(id -u)" = 0 ] || sudo_="sudo"
-  DEBIAN_FRONTEND=noninteractive $sudo_ apt-get update -q
-  DEBIAN_FRONTEND=noninteractive $sudo_ apt-get install -y -q fuzzylite libfuzzylite-dev g++
-fi
+bash scripts/apt-install.sh fuzzylite libfuzzylite-dev g++
 bash scripts/venv.sh
 py="$root/.venv/bin/python"
 

@@ -32,7 +32,7 @@ step() { printf '\n== %s\n' "$*"; }
 
 if ! command -v c++ >/dev/null 2>&1; then
     step "installing g++ (libfuzzer-sys compiles libFuzzer)"
-    apt-get update -qq && apt-get install -y -qq g++
+    bash "$ROOT/scripts/apt-install.sh" g++
 fi
 if ! cargo fuzz --version >/dev/null 2>&1; then
     step "installing cargo-fuzz into .tools/"

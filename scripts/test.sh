@@ -39,5 +39,8 @@ step "Benchmarks run once each (criterion --test; timings: scripts/bench.sh)"
 cargo bench --quiet -p fuzzy --bench flc -- --test
 cargo bench --quiet --bench fmu -- --test
 
-step "Python tests (fmpy, libcosim, scikit-fuzzy)"
+step "Debian packages of the cross-checks (fuzzylite, the C++ reference FLC)"
+bash scripts/apt-install.sh fuzzylite libfuzzylite-dev g++
+
+step "Python tests (fmpy, libcosim, scikit-fuzzy, fuzzylite)"
 HT_SKIP_PACK=1 "$PYTHON" -m pytest -q tests/python

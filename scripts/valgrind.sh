@@ -16,10 +16,7 @@ step() { printf '\n==> %s\n' "$*"; }
 
 if ! command -v valgrind >/dev/null; then
     step "Installing valgrind"
-    sudo=""
-    [ "$(id -u)" -eq 0 ] || sudo="sudo"
-    $sudo apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq valgrind
+    bash scripts/apt-install.sh valgrind
 fi
 valgrind --version
 

@@ -189,3 +189,47 @@ def test_cli_check_and_errors(flc_eval, tmp_path):
     ref = fuzzy_reference.Reference(rb)
     want, _ = ref.evaluate({"accelerator_rate": 0.5, "brake_rate": 0.0, "brake": 0.0, "accelerator": 0.3})
     assert math.isclose(float(rows[0]["acceleration"]), want[0], abs_tol=1e-9)
+
+
+def test_fuzzylite_converges_to_the_exact_centroid(flc_eval, tmp_path):
+    """fuzzylite 6 (C++, Debian's libfuzzylite-dev: scripts/test.sh installs it) evaluates the
+    same default rule base, translated to FLL (bench/fuzzylite/rulebase_to_fll.py). Its
+    centroid samples the aggregate at N midpoints, so it must approach our exact centroid as
+    N grows: that is an independent check of the exactness, and of the translation the
+    benchmark relies on."""
+    assert pathlib.Path("/usr/include/fl/Headers.h").exists(), \
+        "fuzzylite headers missing: run `bash scripts/apt-install.sh libfuzzylite-dev`"
+    sys.path.insert(0, str(ROOT / "bench" / "fuzzylite"))
+    import rulebase_to_fll
+
+    exe = tmp_path / "flc_fuzzylite"
+    subprocess.run(["g++", "-O2", "-std=c++11", "-o", str(exe),
+                    str(ROOT / "bench" / "fuzzylite" / "flc_fuzzylite.cpp"), "-lfuzzylite"], check=True)
+    rb = json.loads(DEFAULT_RB.read_text())
+    fll = tmp_path / "rulebase.fll"
+    fll.write_text(rulebase_to_fll.to_fll(rb))
+    cols = make_inputs(rb, 2000, 11)
+    for k in cols:  # fuzzylite has no NaN convention (ours: no information); ±1e300 is clamped by both
+        cols[k] = np.nan_to_num(cols[k], nan=0.0, posinf=1e300, neginf=-1e300)
+    names = [v["name"] for v in rb["inputs"]]
+    exact = run_flc(flc_eval, DEFAULT_RB, cols, names)
+    inputs = tmp_path / "inputs.csv"
+    with open(inputs, "w") as f:
+        f.write(",".join(names) + "\n")
+        for row in zip(*(cols[n] for n in names)):
+            f.write(",".join(repr(float(x)) for x in row) + "\n")
+    ranges = {v["name"]: v["range"] for v in rb["outputs"]}
+    devs = {}
+    for resolution in (100, 1000, 10000):
+        out = tmp_path / f"fuzzylite_{resolution}.csv"
+        subprocess.run([str(exe), str(fll), str(inputs), str(out), str(resolution), "1"],
+                       check=True, capture_output=True)
+        theirs = list(csv.DictReader(open(out)))
+        assert len(theirs) == len(exact)
+        devs[resolution] = max(abs(float(t[n]) - float(e[n])) / (hi - lo)
+                               for t, e in zip(theirs, exact) for n, (lo, hi) in ranges.items())
+    print(f"\nfuzzylite vs exact centroid, max deviation of range: {devs}")
+    # Midpoint sampling converges at second order (seen: 2.4e-4, 3.2e-6, 3.5e-8): each tenfold
+    # resolution brings fuzzylite about a hundred times closer to the exact value.
+    assert devs[100] <= 1e-3 and devs[1000] <= 1e-5 and devs[10000] <= 1e-7, devs
+    assert devs[100] > 30 * devs[1000] and devs[1000] > 30 * devs[10000], devs
