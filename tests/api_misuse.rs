@@ -380,13 +380,7 @@ fn calls_after_terminate() {
     // Getters are allowed (for debugging).
     let w = fmu.real(VR_WHEEL_SPEED);
     assert!(w.is_finite());
-    let mut t = f64::NAN;
-    // SAFETY: live component, writable f64.
-    assert_eq!(
-        unsafe { (fmu.api.get_real_status)(fmu.c, LAST_SUCCESSFUL_TIME, &mut t) },
-        OK
-    );
-    assert_eq!(t, 0.1);
+    assert_eq!(fmu.real_status(LAST_SUCCESSFUL_TIME), (OK, 0.1));
     // Anything else is an error naming the call and the state.
     assert_eq!(fmu.do_step(0.1, 0.1), ERROR);
     fmu.log.expect(ERROR, &["fmi2DoStep", "Terminated"]);

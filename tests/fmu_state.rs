@@ -34,6 +34,26 @@ fn reference() -> Vec<Vec<u64>> {
     rows
 }
 
+/// Right after SetFMUstate of the state taken at step SNAP, `fmu` reads the outputs of that
+/// step and replays the rest of the reference run, bit for bit.
+#[track_caller]
+fn assert_resumes_at_snap(fmu: &Fmu, expected: &[Vec<u64>], from: &str) {
+    let at_snap = bits(&fmu.get_reals(&real_outputs()));
+    assert_same_run(
+        &format!("outputs right after SetFMUstate ({from})"),
+        &expected[SNAP - 1..SNAP],
+        &[at_snap],
+        SNAP - 1,
+    );
+    let replay = run(fmu, reference_profile, SNAP, STEPS);
+    assert_same_run(
+        &format!("replay from {from}"),
+        &expected[SNAP..],
+        &replay,
+        SNAP,
+    );
+}
+
 #[test]
 fn get_set_fmu_state_replays_bit_for_bit() {
     let expected = reference();
@@ -49,20 +69,7 @@ fn get_set_fmu_state_replays_bit_for_bit() {
     assert_same_run("second half (first pass)", &expected[SNAP..], &rest, SNAP);
 
     assert_eq!(fmu.set_state(state), OK, "{}", fmu.log.dump());
-    let at_snap = bits(&fmu.get_reals(&real_outputs()));
-    assert_same_run(
-        "outputs right after SetFMUstate",
-        &expected[SNAP - 1..SNAP],
-        &[at_snap],
-        SNAP - 1,
-    );
-    let replay = run(&fmu, reference_profile, SNAP, STEPS);
-    assert_same_run(
-        "replay from GetFMUstate at 5 s",
-        &expected[SNAP..],
-        &replay,
-        SNAP,
-    );
+    assert_resumes_at_snap(&fmu, &expected, "GetFMUstate at 5 s");
 
     // A second replay from the same state gives the same again (the state was not consumed).
     assert_eq!(fmu.set_state(state), OK);
@@ -95,13 +102,7 @@ fn get_fmu_state_reuses_the_given_state() {
     );
     run(&fmu, reference_profile, SNAP, STEPS);
     assert_eq!(fmu.set_state(state), OK);
-    let replay = run(&fmu, reference_profile, SNAP, STEPS);
-    assert_same_run(
-        "replay from a reused state",
-        &expected[SNAP..],
-        &replay,
-        SNAP,
-    );
+    assert_resumes_at_snap(&fmu, &expected, "a reused state");
     assert_eq!(fmu.free_state(&mut state), OK);
     assert!(state.is_null());
 }
@@ -139,26 +140,12 @@ fn serialized_state_continues_in_a_fresh_instance() {
     );
     assert!(!state.is_null());
     assert_eq!(fresh.set_state(state), OK, "{}", fresh.log.dump());
-    let mut t = f64::NAN;
-    // SAFETY: live component, writable f64.
-    let s = unsafe { (fresh.api.get_real_status)(fresh.c, LAST_SUCCESSFUL_TIME, &mut t) };
-    assert_eq!(s, OK);
-    assert_eq!(t, 5.0, "the restored instance is at t = 5 s");
-
-    let at_snap = bits(&fresh.get_reals(&real_outputs()));
-    assert_same_run(
-        "outputs right after SetFMUstate of a deserialized state",
-        &expected[SNAP - 1..SNAP],
-        &[at_snap],
-        SNAP - 1,
+    assert_eq!(
+        fresh.real_status(LAST_SUCCESSFUL_TIME),
+        (OK, 5.0),
+        "the restored instance is at t = 5 s"
     );
-    let replay = run(&fresh, reference_profile, SNAP, STEPS);
-    assert_same_run(
-        "replay in a fresh instance from serialized bytes",
-        &expected[SNAP..],
-        &replay,
-        SNAP,
-    );
+    assert_resumes_at_snap(&fresh, &expected, "serialized bytes in a fresh instance");
 
     // The deserialized state re-serializes to the same bytes.
     assert_eq!(fresh.serialize(state), bytes);

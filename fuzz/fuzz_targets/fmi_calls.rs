@@ -511,11 +511,7 @@ impl<'s> Harness<'s> {
                 } else {
                     &[OK]
                 };
-                let vr_p = if arrays == Arrays::NullVr {
-                    null()
-                } else {
-                    vrs.as_ptr()
-                };
+                let vr_p = const_or_null(arrays == Arrays::NullVr, vrs.as_ptr());
                 let mut reals = vec![f64::NAN; n];
                 let mut ints = vec![c_int::MIN; n];
                 let c = self.c(inst);
@@ -567,17 +563,9 @@ impl<'s> Harness<'s> {
                     // No String variables: any value reference (and any NULL array) is refused.
                     expected = ERROR;
                 }
-                let vr_p = if arrays == Arrays::NullVr {
-                    null()
-                } else {
-                    vrs.as_ptr()
-                };
+                let vr_p = const_or_null(arrays == Arrays::NullVr, vrs.as_ptr());
                 let mut strings: Vec<*const c_char> = vec![c"x".as_ptr(); n];
-                let val_p = if arrays == Arrays::NullValue {
-                    null_mut()
-                } else {
-                    strings.as_mut_ptr()
-                };
+                let val_p = or_null(arrays == Arrays::NullValue, strings.as_mut_ptr());
                 // SAFETY: arrays of n elements, or NULL (refused).
                 let s = unsafe {
                     if setter {
@@ -597,16 +585,8 @@ impl<'s> Harness<'s> {
                 let xs: Vec<f64> = values.iter().map(|(_, x)| x.value()).collect();
                 let expected =
                     self.expected_set(inst, &vrs, arrays, VarType::Real, |i| Some(xs[i]));
-                let vr_p = if arrays == Arrays::NullVr {
-                    null()
-                } else {
-                    vrs.as_ptr()
-                };
-                let x_p = if arrays == Arrays::NullValue {
-                    null()
-                } else {
-                    xs.as_ptr()
-                };
+                let vr_p = const_or_null(arrays == Arrays::NullVr, vrs.as_ptr());
+                let x_p = const_or_null(arrays == Arrays::NullValue, xs.as_ptr());
                 // SAFETY: arrays of n elements, or NULL (refused).
                 let s = unsafe { fmi2SetReal(self.c(inst), vr_p, vrs.len(), x_p) };
                 self.check(inst, &what, s, errors, &[expected], false);
@@ -632,16 +612,8 @@ impl<'s> Harness<'s> {
                 let expected = self.expected_set(inst, &vrs, arrays, ty, |i| {
                     (!boolean).then(|| f64::from(xs[i]))
                 });
-                let vr_p = if arrays == Arrays::NullVr {
-                    null()
-                } else {
-                    vrs.as_ptr()
-                };
-                let x_p = if arrays == Arrays::NullValue {
-                    null()
-                } else {
-                    xs.as_ptr()
-                };
+                let vr_p = const_or_null(arrays == Arrays::NullVr, vrs.as_ptr());
+                let x_p = const_or_null(arrays == Arrays::NullValue, xs.as_ptr());
                 // SAFETY: arrays of n elements, or NULL (refused).
                 let s = unsafe {
                     if boolean {
@@ -1031,9 +1003,18 @@ fuzz_target!(|data: &[u8]| {
 const _: () = assert!(VARIABLES.len() < 240);
 
 /// `p`, or NULL when the call is to pass a NULL output array.
-fn or_null<T>(null: bool, p: *mut T) -> *mut T {
-    if null {
+fn or_null<T>(pass_null: bool, p: *mut T) -> *mut T {
+    if pass_null {
         null_mut()
+    } else {
+        p
+    }
+}
+
+/// `p`, or NULL when the call is to pass a NULL input array.
+fn const_or_null<T>(pass_null: bool, p: *const T) -> *const T {
+    if pass_null {
+        null()
     } else {
         p
     }
