@@ -27,10 +27,9 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 # The README shows a few rows of the full tables (selected here by name or id; a name that
 # disappears from the source fails the generator, so the selection cannot go stale silently).
-README_OUTPUTS = ["engine_speed", "motor_speed", "wheel_speed", "battery_power", "driving_condition"]
-README_BAD_INPUTS = ["resources-plain-path", "null-component", "exit-init-gear-geometry",
-                     "set-real-pedal-above-max", "set-real-parameter-below-min",
-                     "do-step-wrong-time", "deserialize-bad-checksum"]
+README_OUTPUTS = ["engine_speed", "motor_speed", "wheel_speed", "driving_condition"]
+README_BAD_INPUTS = ["null-component", "exit-init-gear-geometry", "set-real-pedal-above-max",
+                     "deserialize-bad-checksum"]
 
 
 class GeneratorError(Exception):

@@ -82,6 +82,20 @@ def test_libcosim_example_runs(workdir):
     assert abs(wheel - (K_RING * motor + K_SUN * engine)) < 1e-12
 
 
+def test_vehicle_system_example_runs(workdir):
+    """The vehicle system's libcosim example: the robot drives the hill route."""
+    (workdir / "systems").symlink_to(ROOT / "systems", target_is_directory=True)
+    assert (ROOT / "systems" / "VehicleDrive.ssp").is_file(), "scripts/pack.sh writes the SSP"
+    block = next(b for b in code_blocks("python") if "from_ssp_file" in b)
+    r = run_python(block, workdir)
+    assert r.returncode == 0, r.stderr[-3000:]
+    printed = [line for line in r.stdout.splitlines() if re.fullmatch(r"\[[-+0-9.e, ]+\]", line)]
+    assert printed, r.stdout[-3000:]
+    speed, position = ast.literal_eval(printed[-1])
+    # over the hill, short of the route's 90 m, no faster than the vehicle's top speed (1.2 m/s)
+    assert 60.0 < position < 90.0 and 0.0 <= speed < 1.2, (speed, position)
+
+
 DOCS = [README, ROOT / "ARCHITECTURE.md", ROOT / "scenarios" / "README.md",
         ROOT / "fuzzy" / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 
