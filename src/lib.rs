@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 include!(concat!(env!("OUT_DIR"), "/bindings.rs"));
 
 fmu_fmi2::export_fmi2!(HybridTransmission);
+fmu_fmi3::export_fmi3!(HybridTransmission);
 
 /// Calculated parameters (the gear's Gain1–3), valid once initialized.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

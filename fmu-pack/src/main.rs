@@ -66,7 +66,7 @@ const FMI3: Version = Version {
     fmi: 3,
     generated: "fmi3",
     platform: "x86_64-linux",
-    functions: &[],
+    functions: fmu_fmi3::abi::FUNCTIONS,
     token_attribute: "instantiationToken",
 };
 

@@ -94,7 +94,8 @@ impl CLogger {
     }
 }
 
-fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+/// The text of a caught panic's payload (also used by the FMI 3.0 front-end).
+pub fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = payload.downcast_ref::<&str>() {
         (*s).to_string()
     } else if let Some(s) = payload.downcast_ref::<String>() {
@@ -148,11 +149,13 @@ unsafe fn with_instance<M: Model>(
     unsafe { with_component::<M>(c, CsState::function(call), |comp| f(&mut comp.inst)) }
 }
 
-/// A C array as a slice; `None` if it is NULL while `n > 0` or too long to address.
+/// A C array as a slice; `None` if it is NULL while `n > 0` or too long to address. (The
+/// FMI 3.0 front-end uses these helpers too: a C array's ABI does not depend on the
+/// FMI version.)
 ///
 /// # Safety
 /// If non-NULL, `ptr` must point to `n` readable, initialized elements valid for `'a`.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
+pub unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         return Some(&[]);
     }
@@ -167,7 +170,7 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
 ///
 /// # Safety
 /// If non-NULL, `ptr` must point to `n` writable elements valid for `'a`, aliased by nothing else.
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
+pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         return Some(&mut []);
     }
@@ -182,7 +185,7 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
 ///
 /// # Safety
 /// If non-NULL, `s` must be a NUL-terminated string valid for `'a`.
-unsafe fn c_str<'a>(s: fmi2String) -> Option<&'a str> {
+pub unsafe fn c_str<'a>(s: fmi2String) -> Option<&'a str> {
     if s.is_null() {
         return None;
     }
