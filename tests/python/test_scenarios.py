@@ -140,25 +140,7 @@ def test_communication_step_independence(results, name):
     """1 ms, 10 ms and 100 ms communication steps (fmpy: output_interval is the CS step)
     give the same outputs at the common 0.1 s points to 1e-9."""
     runs = {h: results.get(name, h) for h in (0.001, 0.01, 0.1)}
-    ref = runs[0.1]
-    worst, mismatches = (0.0, ""), []
-    for h in (0.001, 0.01):
-        r = runs[h]
-        k = np.round(r["time"] * 10, 6)
-        sub = r[np.abs(k - np.round(k)) < 1e-6]
-        assert len(sub) == len(ref), f"{name}: h={h}: {len(sub)} common points, expected {len(ref)}"
-        assert np.allclose(sub["time"], ref["time"], rtol=0, atol=1e-9)
-        for n in ref.dtype.names[1:]:
-            a, b = ref[n].astype(float), sub[n].astype(float)
-            d = np.abs(a - b) / max(1.0, float(np.max(np.abs(a))))
-            if d.max() > worst[0]:
-                worst = (float(d.max()), f"{n} (h={h} vs 0.1, t={ref['time'][int(np.argmax(d))]:.1f})")
-            if d.max() > 1e-9:
-                bad = np.flatnonzero(d > 1e-9)
-                mismatches.append(f"{n} h={h}: {bad.size} points, first t={ref['time'][bad[0]]:.1f} "
-                                  f"({a[bad[0]]:g} at 0.1 s vs {b[bad[0]]:g})")
-    assert not mismatches, (f"{name}: outputs differ beyond 1e-9 (relative to max(1,|x|)): "
-                            + "; ".join(mismatches[:6]) + f"; worst {worst[0]:.3e} in {worst[1]}")
+    sim.assert_step_independent(name, runs)
 
 
 # ---------------------------------------------------------------------------- main command
