@@ -13,9 +13,9 @@
 #
 # 1. installs cargo-fuzz into .tools/ if `cargo fuzz` is absent (and a C++ compiler for
 #    libFuzzer if missing);
-# 2. builds the targets per FMU: HybridTransmission fmi_calls, deserialize_state, rulebase,
-#    interchange (the last two exercise the fuzzy crate); RoadVehicle and Driver fmi_calls and
-#    deserialize_state;
+# 2. builds the targets per FMU: HybridTransmission fmi_calls, fmi3_calls (its FMI 3.0
+#    interface, half of SECONDS), deserialize_state, rulebase, interchange (the last two
+#    exercise the fuzzy crate); RoadVehicle and Driver fmi_calls and deserialize_state;
 # 3. replays each committed corpus (every file must pass): fuzz/corpus/<target>_<fmu>/ if
 #    there is one (the other FMUs' states), else fuzz/corpus/<target>/;
 # 4. fuzzes each target for its seconds with the committed corpus as a read-only seed dir (new
@@ -36,12 +36,15 @@ export PATH="$TOOLS/bin:$HOME/.cargo/bin:$PATH"
 export RUSTC_BOOTSTRAP=1
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/fuzz/target}"
 ALL_FMUS=(hybrid_transmission road_vehicle driver)
-declare -A ALL_FMU_TARGETS=([hybrid_transmission]="fmi_calls deserialize_state rulebase interchange"
+declare -A ALL_FMU_TARGETS=([hybrid_transmission]="fmi_calls fmi3_calls deserialize_state rulebase interchange"
     [road_vehicle]="fmi_calls deserialize_state" [driver]="fmi_calls deserialize_state")
 declare -A FMU_SECONDS=([hybrid_transmission]="$SECONDS_PER_TARGET"
     [road_vehicle]="$VEHICLE_SECONDS" [driver]="$VEHICLE_SECONDS")
-declare -A MAX_LEN=([fmi_calls]=4096 [deserialize_state]=20000 [rulebase]=16384 [interchange]=16384)
-declare -A EXTRA=([fmi_calls]="" [deserialize_state]="" [rulebase]="-dict=$ROOT/fuzz/rulebase.dict"
+declare -A MAX_LEN=([fmi_calls]=4096 [fmi3_calls]=4096 [deserialize_state]=20000 [rulebase]=16384 [interchange]=16384)
+# Per-target seconds where they differ from the FMU's (fmi3_calls: half, the FMI 3.0 calls
+# reach the same core as fmi_calls).
+declare -A TARGET_SECONDS=([fmi3_calls]="$(( (SECONDS_PER_TARGET + 1) / 2 ))")
+declare -A EXTRA=([fmi_calls]="" [fmi3_calls]="" [deserialize_state]="" [rulebase]="-dict=$ROOT/fuzz/rulebase.dict"
     [interchange]="-dict=$ROOT/fuzz/interchange.dict")
 # The selection (FUZZ_FMUS, FUZZ_TARGETS), each name checked.
 read -r -a FMUS <<<"${FUZZ_FMUS:-${ALL_FMUS[*]}}"
@@ -144,7 +147,7 @@ done
 SUMMARY=()
 for fmu in "${FMUS[@]}"; do
     for t in ${FMU_TARGETS[$fmu]}; do
-        seconds="${FMU_SECONDS[$fmu]}"
+        seconds="${TARGET_SECONDS[$t]:-${FMU_SECONDS[$fmu]}}"
         step "$t ($fmu): fuzzing for ${seconds} s"
         mkdir -p "$WORK/$fmu/$t"
         log="$WORK/$fmu.$t.log"

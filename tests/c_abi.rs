@@ -257,3 +257,131 @@ fn a_drifted_signature_fails_to_compile() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("fmi2DoStep"), "{stderr}");
 }
+
+// ---------------------------------------------------------------- FMI 3.0
+
+/// The FMI 3.0 check program: every function through the standard's `fmi3XxxTYPE*` into
+/// the front-end's `fmi3XxxFn` (`fmu_fmi3::C_HEADER`), then a few calls.
+fn fmi3_check_source(functions: &[&str]) -> String {
+    let mut c = String::from(
+        "#include <stdio.h>\n#include <string.h>\n#include \"fmi3Functions.h\"\n#include \"fmi3_abi.h\"\n\n",
+    );
+    for f in functions {
+        c += &format!(
+            "static {f}TYPE *const std_{f} = {f};\nstatic const {f}Fn ours_{f} = std_{f};\n"
+        );
+    }
+    c += "static const void *const all[] = {\n";
+    for f in functions {
+        c += &format!("    (const void *)&ours_{f},\n");
+    }
+    c += r#"};
+
+int main(void) {
+    fmi3Boolean flags[3];
+    fmi3Float64 last = -1.0;
+    const char *version = ours_fmi3GetVersion();
+    if (version == NULL || strcmp(version, fmi3Version) != 0) {
+        fprintf(stderr, "fmi3GetVersion() = \"%s\"\n", version ? version : "(NULL)");
+        return 2;
+    }
+    /* A NULL instance must be refused, not dereferenced. */
+    if (ours_fmi3DoStep(NULL, 0.0, 0.1, fmi3True, &flags[0], &flags[1], &flags[2], &last) != fmi3Error) {
+        fprintf(stderr, "fmi3DoStep(NULL, ...) did not return fmi3Error\n");
+        return 4;
+    }
+    /* Without a logger and with a bad token, instantiation is refused (no crash). */
+    if (ours_fmi3InstantiateCoSimulation("x", "{bad}", "/", fmi3False, fmi3False, fmi3False,
+            fmi3False, NULL, 0, NULL, NULL, NULL) != NULL) {
+        fprintf(stderr, "fmi3InstantiateCoSimulation with a bad token returned an instance\n");
+        return 5;
+    }
+    printf("OK %s %u\n", version, (unsigned)(sizeof all / sizeof all[0]));
+    return 0;
+}
+"#;
+    c
+}
+
+fn fmi3_check_dir(name: &str, header: &str) -> (PathBuf, PathBuf) {
+    let dir = temp_dir(name);
+    std::fs::write(dir.join("fmi3_abi.h"), header).unwrap();
+    let source = dir.join("check.c");
+    std::fs::write(&source, fmi3_check_source(fmu_fmi3::abi::FUNCTIONS)).unwrap();
+    (dir, source)
+}
+
+#[test]
+fn fmi3_every_function_has_the_standards_type_and_the_library_runs() {
+    let std_headers = fmi2_headers();
+    let (dir, source) = fmi3_check_dir("c-abi-fmi3", fmu_fmi3::C_HEADER);
+    let object = dir.join("check.o");
+    let out = compile(&source, &[&std_headers, &dir], &object);
+    assert!(
+        out.status.success(),
+        "the FMI 3.0 front-end's function types do not match the standard headers ({}):\n{}",
+        std_headers.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lib = &HYBRID_TRANSMISSION.loaded().library;
+    let exe = dir.join("check");
+    let mut rpath = std::ffi::OsString::from("-Wl,-rpath,");
+    rpath.push(lib.parent().unwrap());
+    let out = gcc(&[
+        object.as_os_str(),
+        lib.as_os_str(),
+        rpath.as_os_str(),
+        "-o".as_ref(),
+        exe.as_os_str(),
+    ]);
+    assert!(
+        out.status.success(),
+        "link failed (an fmi3 function is not exported?):\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let run = Command::new(&exe).output().expect("run the C program");
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "C program failed ({}):\n{stdout}\n{}",
+        run.status,
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert_eq!(stdout.trim(), "OK 3.0 75");
+}
+
+#[test]
+fn fmi3_the_list_is_the_standards_api() {
+    let header = std::fs::read_to_string(fmi2_headers().join("fmi3Functions.h")).unwrap();
+    let declared: Vec<&str> = header
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("FMI3_Export "))
+        .filter_map(|l| l.split_whitespace().nth(1))
+        .map(|n| n.trim_end_matches(';'))
+        .collect();
+    assert_eq!(declared, fmu_fmi3::abi::FUNCTIONS);
+}
+
+#[test]
+fn fmi3_a_drifted_signature_fails_to_compile() {
+    let std_headers = fmi2_headers();
+    // fmi3DoStep's type lost its last out-parameter, as a drifted abi.rs would have it.
+    let h = fmu_fmi3::C_HEADER;
+    let start = h
+        .find("(*fmi3DoStepFn)")
+        .expect("fmi3DoStepFn in the header");
+    let end = start + h[start..].find(");").unwrap();
+    let last_comma = start + h[start..end].rfind(',').unwrap();
+    let drifted = format!("{}{}", &h[..last_comma], &h[end..]);
+    assert_ne!(
+        drifted,
+        fmu_fmi3::C_HEADER,
+        "the fmi3DoStepFn typedef changed layout; update this test:\n{}",
+        fmu_fmi3::C_HEADER
+    );
+    let (dir, source) = fmi3_check_dir("c-abi-fmi3-drift", &drifted);
+    let out = compile(&source, &[&std_headers, &dir], &dir.join("x.o"));
+    assert!(!out.status.success(), "a wrong fmi3DoStep type compiled");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("fmi3"), "{stderr}");
+}
