@@ -166,7 +166,7 @@ pub unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
     Some(unsafe { std::slice::from_raw_parts(ptr, n) })
 }
 
-/// A mutable C array as a slice; same rules as [`slice`], for writing.
+/// A mutable C array as a slice; same rules as [`slice()`], for writing.
 ///
 /// # Safety
 /// If non-NULL, `ptr` must point to `n` writable elements valid for `'a`, aliased by nothing else.
@@ -196,7 +196,7 @@ pub unsafe fn c_str<'a>(s: fmi2String) -> Option<&'a str> {
 /// The value-reference and value arrays of a Get/Set call, or the error for a NULL one.
 ///
 /// # Safety
-/// As [`slice`] for `vr` and `value` (each `nvr` elements).
+/// As [`slice()`] for `vr` and `value` (each `nvr` elements).
 unsafe fn arrays<'a, T>(
     inst: &mut Inst<impl Model>,
     call: Call,
@@ -214,7 +214,7 @@ unsafe fn arrays<'a, T>(
 /// As [`arrays`], with a writable value array.
 ///
 /// # Safety
-/// As [`slice`] for `vr`, [`slice_mut`] for `value` (each `nvr` elements).
+/// As [`slice()`] for `vr`, [`slice_mut()`] for `value` (each `nvr` elements).
 unsafe fn arrays_mut<'a, T>(
     inst: &mut Inst<impl Model>,
     call: Call,

@@ -150,7 +150,7 @@ unsafe fn with_instance<M: Model>(
 /// `values_null`: the values array is NULL.
 ///
 /// # Safety
-/// As [`slice`] for `vr` (`nvr` elements).
+/// As [`slice()`] for `vr` (`nvr` elements).
 unsafe fn value_references<'a>(
     inst: &mut Inst<impl Model>,
     call: Call,
@@ -181,7 +181,7 @@ unsafe fn value_references<'a>(
 /// Reads the values array of a setter after [`value_references`] checked it.
 ///
 /// # Safety
-/// As [`slice`] for `values` (`n` elements).
+/// As [`slice()`] for `values` (`n` elements).
 unsafe fn values<'a, T>(values: *const T, n: usize) -> &'a [T] {
     // SAFETY: forwarded contract; NULL with n > 0 was refused by `value_references`.
     unsafe { slice(values, n) }.unwrap_or(&[])
@@ -190,7 +190,7 @@ unsafe fn values<'a, T>(values: *const T, n: usize) -> &'a [T] {
 /// Writable values array of a getter after [`value_references`] checked it.
 ///
 /// # Safety
-/// As [`slice_mut`] for `values` (`n` elements).
+/// As [`slice_mut()`] for `values` (`n` elements).
 unsafe fn values_mut<'a, T>(values: *mut T, n: usize) -> &'a mut [T] {
     // SAFETY: forwarded contract; NULL with n > 0 was refused by `value_references`.
     unsafe { slice_mut(values, n) }.unwrap_or(&mut [])
