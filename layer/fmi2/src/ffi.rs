@@ -16,7 +16,7 @@
 use crate::abi::*;
 use crate::cs::{Call, CsState};
 use fmu_core::log::{List, LogSink, Logger};
-use fmu_core::{resources, Instance, Model, Snapshot, Status, VarType};
+use fmu_core::{resources, Instance, Model, Status, VarType};
 use std::ffi::{c_char, c_int, CStr, CString};
 use std::fmt;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -39,19 +39,8 @@ pub struct Component<M: Model> {
     strings: Vec<CString>,
 }
 
-/// What an `fmi2FMUstate` points to (`repr(C)`: tag first, as for [`Component`]).
-#[repr(C)]
-struct BoxedState<M> {
-    tag: u64,
-    snapshot: Snapshot<M, CsState>,
-}
-
 fn component_tag<M: Model>() -> u64 {
     M::description().tag ^ COMPONENT_TAG
-}
-
-fn state_tag<M: Model>() -> u64 {
-    M::description().tag ^ STATE_TAG
 }
 
 /// The importer's logger and environment, copied out of the callbacks struct (which is only
@@ -703,28 +692,288 @@ pub unsafe fn set_string<M: Model>(
 
 // ------------------------------------------------------------------ FMU state
 
-/// The snapshot behind an `fmi2FMUstate`, if it is one of ours.
-///
-/// # Safety
-/// `state` must be NULL or a pointer returned by this library's GetFMUstate or
-/// DeSerializeFMUstate and not yet freed (or a foreign object the tag check refuses).
-unsafe fn boxed_state<'a, M: Model>(state: fmi2FMUstate) -> Option<&'a mut BoxedState<M>> {
-    if state.is_null() {
-        return None;
+/// The FMU-state functions of both front-ends, generic over the state machine: FMI 2.0 and
+/// FMI 3.0 differ only in names (`FMUstate`/`FMUState`) and in the tag of their boxes. Each
+/// front-end's entry point traces the call and runs one of these on its instance.
+pub mod fmu_states {
+    use super::{slice, slice_mut};
+    use fmu_core::{Instance, Model, Snapshot, StateMachine, Status};
+    use std::ffi::c_void;
+
+    /// How a front-end names things in its messages, and the tag of its state boxes.
+    #[derive(Clone, Copy, Debug)]
+    pub struct Names {
+        /// The state argument ("FMUstate", "FMUState").
+        pub arg: &'static str,
+        /// The size query ("fmi2SerializedFMUstateSize").
+        pub size_function: &'static str,
+        /// The tag of this front-end's state boxes (model tag ^ front-end constant).
+        pub tag: u64,
     }
-    // SAFETY: by the contract `state` points to at least an 8-byte tag.
-    if unsafe { *(state as *const u64) } != state_tag::<M>() {
-        return None;
+
+    /// What an FMU-state pointer points to. `repr(C)` puts the tag first, so checking a
+    /// foreign pointer reads only its first 8 bytes.
+    #[repr(C)]
+    struct BoxedState<M, S> {
+        tag: u64,
+        snapshot: Snapshot<M, S>,
     }
-    // SAFETY: the tag says this is a live BoxedState<M> of ours.
-    Some(unsafe { &mut *(state as *mut BoxedState<M>) })
+
+    /// The snapshot behind `state`, if it is one of ours.
+    ///
+    /// # Safety
+    /// `state` must be NULL or a pointer returned by this library's GetFMUState or
+    /// DeserializeFMUState and not yet freed (or a foreign object the tag check refuses).
+    unsafe fn boxed<'a, M, S>(n: &Names, state: *mut c_void) -> Option<&'a mut BoxedState<M, S>> {
+        if state.is_null() {
+            return None;
+        }
+        // SAFETY: by the contract `state` points to at least an 8-byte tag.
+        if unsafe { *(state as *const u64) } != n.tag {
+            return None;
+        }
+        // SAFETY: the tag says this is a live BoxedState<M, S> of ours.
+        Some(unsafe { &mut *(state as *mut BoxedState<M, S>) })
+    }
+
+    /// Stores `snapshot` through the importer's slot: a new box for a NULL slot, else into
+    /// the box of ours it holds (`fill` updates that box in place, or gives a replacement).
+    ///
+    /// # Safety
+    /// `slot` non-NULL, pointing to NULL or a pointer of this FMU (tag-checked).
+    unsafe fn store<M: Model, S: StateMachine>(
+        inst: &mut Instance<M, S>,
+        call: S::Call,
+        n: &Names,
+        slot: *mut *mut c_void,
+        fill: impl FnOnce(&Instance<M, S>, Option<&mut Snapshot<M, S>>) -> Option<Snapshot<M, S>>,
+    ) -> Status {
+        // SAFETY: non-NULL pointer to the importer's state slot.
+        let slot = unsafe { &mut *slot };
+        if slot.is_null() {
+            if let Some(snapshot) = fill(inst, None) {
+                *slot = Box::into_raw(Box::new(BoxedState {
+                    tag: n.tag,
+                    snapshot,
+                })) as *mut c_void;
+            }
+            return Status::Ok;
+        }
+        // SAFETY: a non-NULL slot holds a state we returned earlier (FMI contract), tag-checked.
+        match unsafe { boxed::<M, S>(n, *slot) } {
+            Some(b) => {
+                if let Some(s) = fill(inst, Some(&mut b.snapshot)) {
+                    b.snapshot = s;
+                }
+                Status::Ok
+            }
+            None => inst.bad_argument(call, format_args!("*{} is not a state of this FMU", n.arg)),
+        }
+    }
+
+    /// GetFMUState: a new state, or the instance copied into the state the slot holds.
+    ///
+    /// # Safety
+    /// `state` NULL or pointing to a slot holding NULL or a state of this FMU.
+    pub unsafe fn get<M: Model, S: StateMachine>(
+        inst: &mut Instance<M, S>,
+        call: S::Call,
+        n: &Names,
+        state: *mut *mut c_void,
+    ) -> Status {
+        if let Err(s) = inst.begin(call) {
+            return s;
+        }
+        if state.is_null() {
+            return inst.bad_argument(call, format_args!("{} is NULL", n.arg));
+        }
+        let fill = |inst: &Instance<M, S>, existing: Option<&mut Snapshot<M, S>>| match existing {
+            Some(s) => {
+                inst.snapshot_into(s);
+                None
+            }
+            None => Some(inst.snapshot()),
+        };
+        // SAFETY: non-NULL slot per the FMI contract.
+        unsafe { store(inst, call, n, state, fill) }
+    }
+
+    /// SetFMUState.
+    ///
+    /// # Safety
+    /// `state` NULL or a state of this FMU (or a foreign pointer the tag refuses).
+    pub unsafe fn set<M: Model, S: StateMachine>(
+        inst: &mut Instance<M, S>,
+        call: S::Call,
+        n: &Names,
+        state: *mut c_void,
+    ) -> Status {
+        if let Err(s) = inst.begin(call) {
+            return s;
+        }
+        // SAFETY: a state we returned earlier, or NULL (checked).
+        match unsafe { boxed::<M, S>(n, state) } {
+            Some(b) => {
+                inst.restore(&b.snapshot);
+                Status::Ok
+            }
+            None => inst.bad_argument(
+                call,
+                format_args!("{} is NULL or not a state of this FMU", n.arg),
+            ),
+        }
+    }
+
+    /// FreeFMUState: frees the state the slot holds and clears the slot.
+    ///
+    /// # Safety
+    /// `state` NULL or pointing to a slot holding NULL or a state of this FMU.
+    pub unsafe fn free<M: Model, S: StateMachine>(
+        inst: &mut Instance<M, S>,
+        call: S::Call,
+        n: &Names,
+        state: *mut *mut c_void,
+    ) -> Status {
+        if let Err(s) = inst.begin(call) {
+            return s;
+        }
+        if state.is_null() {
+            return inst.bad_argument(call, format_args!("{} is NULL", n.arg));
+        }
+        // SAFETY: non-NULL pointer to the importer's state slot.
+        let slot = unsafe { &mut *state };
+        if slot.is_null() {
+            return Status::Ok;
+        }
+        // SAFETY: a state we returned earlier (FMI contract), tag-checked.
+        match unsafe { boxed::<M, S>(n, *slot) } {
+            Some(b) => {
+                b.tag = 0;
+                // SAFETY: allocated by Box::into_raw in `store`, freed once here.
+                drop(unsafe { Box::from_raw(*slot as *mut BoxedState<M, S>) });
+                *slot = std::ptr::null_mut();
+                Status::Ok
+            }
+            None => inst.bad_argument(call, format_args!("*{} is not a state of this FMU", n.arg)),
+        }
+    }
+
+    /// The serialized bytes of a state of ours, or the error.
+    ///
+    /// # Safety
+    /// As [`set`] for `state`.
+    unsafe fn bytes<M: Model, S: StateMachine>(
+        inst: &mut Instance<M, S>,
+        call: S::Call,
+        n: &Names,
+        state: *mut c_void,
+    ) -> Result<Vec<u8>, Status> {
+        inst.begin(call)?;
+        // SAFETY: forwarded contract (NULL and tag checked).
+        let Some(b) = (unsafe { boxed::<M, S>(n, state) }) else {
+            return Err(inst.bad_argument(
+                call,
+                format_args!("{} is NULL or not a state of this FMU", n.arg),
+            ));
+        };
+        inst.serialize(call, &b.snapshot)
+    }
+
+    /// SerializedFMUStateSize.
+    ///
+    /// # Safety
+    /// As [`set`] for `state`; `size` NULL or writable.
+    pub unsafe fn size<M: Model, S: StateMachine>(
+        inst: &mut Instance<M, S>,
+        call: S::Call,
+        n: &Names,
+        state: *mut c_void,
+        size: *mut usize,
+    ) -> Status {
+        // SAFETY: forwarded contract of `state`.
+        let bytes = match unsafe { bytes(inst, call, n, state) } {
+            Ok(b) => b,
+            Err(s) => return s,
+        };
+        if size.is_null() {
+            return inst.bad_argument(call, format_args!("size is NULL"));
+        }
+        // SAFETY: non-NULL pointer to the importer's size_t.
+        unsafe { *size = bytes.len() };
+        Status::Ok
+    }
+
+    /// SerializeFMUState into the importer's `size` bytes at `out`.
+    ///
+    /// # Safety
+    /// As [`set`] for `state`; `out` NULL or `size` writable bytes.
+    pub unsafe fn serialize<M: Model, S: StateMachine>(
+        inst: &mut Instance<M, S>,
+        call: S::Call,
+        n: &Names,
+        state: *mut c_void,
+        out: *mut u8,
+        size: usize,
+    ) -> Status {
+        // SAFETY: forwarded contract of `state`.
+        let bytes = match unsafe { bytes(inst, call, n, state) } {
+            Ok(b) => b,
+            Err(s) => return s,
+        };
+        if size < bytes.len() {
+            let (len, f) = (bytes.len(), n.size_function);
+            return inst.bad_argument(
+                call,
+                format_args!(
+                    "size = {size} is smaller than the serialized state ({len} bytes, see {f})"
+                ),
+            );
+        }
+        // SAFETY: the importer provides `size` writable bytes (NULL checked).
+        let Some(dest) = (unsafe { slice_mut(out, bytes.len()) }) else {
+            return inst.bad_argument(call, format_args!("serializedState is NULL"));
+        };
+        dest.copy_from_slice(&bytes);
+        Status::Ok
+    }
+
+    /// DeserializeFMUState: checked bytes into a new state or the one the slot holds.
+    ///
+    /// # Safety
+    /// `bytes` NULL or `size` readable bytes; `state` as for [`get`].
+    pub unsafe fn deserialize<M: Model, S: StateMachine>(
+        inst: &mut Instance<M, S>,
+        call: S::Call,
+        n: &Names,
+        bytes: *const u8,
+        size: usize,
+        state: *mut *mut c_void,
+    ) -> Status {
+        if let Err(s) = inst.begin(call) {
+            return s;
+        }
+        // SAFETY: the importer provides `size` readable bytes (NULL checked).
+        let Some(bytes) = (unsafe { slice(bytes, size) }) else {
+            return inst.bad_argument(call, format_args!("serializedState is NULL"));
+        };
+        if state.is_null() {
+            return inst.bad_argument(call, format_args!("{} is NULL", n.arg));
+        }
+        let snapshot = match inst.deserialize(call, bytes) {
+            Ok(s) => s,
+            Err(s) => return s,
+        };
+        // SAFETY: non-NULL slot per the FMI contract.
+        unsafe { store(inst, call, n, state, |_, _| Some(snapshot)) }
+    }
 }
 
-fn new_state<M: Model>(snapshot: Snapshot<M, CsState>) -> fmi2FMUstate {
-    Box::into_raw(Box::new(BoxedState {
-        tag: state_tag::<M>(),
-        snapshot,
-    })) as fmi2FMUstate
+fn state_names<M: Model>() -> fmu_states::Names {
+    fmu_states::Names {
+        arg: "FMUstate",
+        size_function: "fmi2SerializedFMUstateSize",
+        tag: M::description().tag ^ STATE_TAG,
+    }
 }
 
 /// # Safety
@@ -733,26 +982,8 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
     const C: Call = Call::GetFMUstate;
     let body = |inst: &mut Inst<M>| {
         inst.trace(format_args!("fmi2GetFMUstate({state:?})"));
-        if let Err(s) = inst.begin(C) {
-            return s;
-        }
-        if state.is_null() {
-            return inst.bad_argument(C, format_args!("FMUstate is NULL"));
-        }
-        // SAFETY: non-NULL pointer to the importer's state slot.
-        let slot = unsafe { &mut *state };
-        if slot.is_null() {
-            *slot = new_state(inst.snapshot());
-            return Status::Ok;
-        }
-        // SAFETY: a non-NULL slot holds a state we returned earlier (FMI contract).
-        match unsafe { boxed_state::<M>(*slot) } {
-            Some(b) => {
-                inst.snapshot_into(&mut b.snapshot);
-                Status::Ok
-            }
-            None => inst.bad_argument(C, format_args!("*FMUstate is not a state of this FMU")),
-        }
+        // SAFETY: forwarded FMI contract of `state`.
+        unsafe { fmu_states::get(inst, C, &state_names::<M>(), state) }
     };
     // SAFETY: `c` per the FMI contract.
     unsafe { with_instance::<M>(c, C, body) }
@@ -764,20 +995,8 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
     const C: Call = Call::SetFMUstate;
     let body = |inst: &mut Inst<M>| {
         inst.trace(format_args!("fmi2SetFMUstate({state:?})"));
-        if let Err(s) = inst.begin(C) {
-            return s;
-        }
-        // SAFETY: a state we returned earlier, or NULL (checked).
-        match unsafe { boxed_state::<M>(state) } {
-            Some(b) => {
-                inst.restore(&b.snapshot);
-                Status::Ok
-            }
-            None => inst.bad_argument(
-                C,
-                format_args!("FMUstate is NULL or not a state of this FMU"),
-            ),
-        }
+        // SAFETY: forwarded FMI contract of `state`.
+        unsafe { fmu_states::set(inst, C, &state_names::<M>(), state) }
     };
     // SAFETY: `c` per the FMI contract.
     unsafe { with_instance::<M>(c, C, body) }
@@ -789,51 +1008,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
     const C: Call = Call::FreeFMUstate;
     let body = |inst: &mut Inst<M>| {
         inst.trace(format_args!("fmi2FreeFMUstate({state:?})"));
-        if let Err(s) = inst.begin(C) {
-            return s;
-        }
-        if state.is_null() {
-            return inst.bad_argument(C, format_args!("FMUstate is NULL"));
-        }
-        // SAFETY: non-NULL pointer to the importer's state slot.
-        let slot = unsafe { &mut *state };
-        if slot.is_null() {
-            return Status::Ok;
-        }
-        // SAFETY: a state we returned earlier (FMI contract), tag-checked.
-        match unsafe { boxed_state::<M>(*slot) } {
-            Some(b) => {
-                b.tag = 0;
-                // SAFETY: allocated by Box::into_raw in `new_state`, freed once here.
-                drop(unsafe { Box::from_raw(*slot as *mut BoxedState<M>) });
-                *slot = std::ptr::null_mut();
-                Status::Ok
-            }
-            None => inst.bad_argument(C, format_args!("*FMUstate is not a state of this FMU")),
-        }
+        // SAFETY: forwarded FMI contract of `state`.
+        unsafe { fmu_states::free(inst, C, &state_names::<M>(), state) }
     };
     // SAFETY: `c` per the FMI contract.
     unsafe { with_instance::<M>(c, C, body) }
-}
-
-/// The serialized bytes of a state of ours, or the error.
-///
-/// # Safety
-/// As [`boxed_state`].
-unsafe fn serialized<M: Model>(
-    inst: &mut Inst<M>,
-    call: Call,
-    state: fmi2FMUstate,
-) -> Result<Vec<u8>, Status> {
-    inst.begin(call)?;
-    // SAFETY: forwarded contract (NULL and tag checked).
-    let Some(b) = (unsafe { boxed_state::<M>(state) }) else {
-        return Err(inst.bad_argument(
-            call,
-            format_args!("FMUstate is NULL or not a state of this FMU"),
-        ));
-    };
-    inst.serialize(call, &b.snapshot)
 }
 
 /// # Safety
@@ -846,17 +1025,8 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     const C: Call = Call::SerializedFMUstateSize;
     let body = |inst: &mut Inst<M>| {
         inst.trace(format_args!("fmi2SerializedFMUstateSize({state:?})"));
-        // SAFETY: forwarded contract of `state`.
-        let bytes = match unsafe { serialized(inst, C, state) } {
-            Ok(b) => b,
-            Err(s) => return s,
-        };
-        if size.is_null() {
-            return inst.bad_argument(C, format_args!("size is NULL"));
-        }
-        // SAFETY: non-NULL pointer to the importer's size_t.
-        unsafe { *size = bytes.len() };
-        Status::Ok
+        // SAFETY: forwarded FMI contract of `state` and `size`.
+        unsafe { fmu_states::size(inst, C, &state_names::<M>(), state, size) }
     };
     // SAFETY: `c` per the FMI contract.
     unsafe { with_instance::<M>(c, C, body) }
@@ -876,21 +1046,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
         inst.trace(format_args!(
             "fmi2SerializeFMUstate({state:?}, size={size})"
         ));
-        // SAFETY: forwarded contract of `state`.
-        let bytes = match unsafe { serialized(inst, C, state) } {
-            Ok(b) => b,
-            Err(s) => return s,
-        };
-        if size < bytes.len() {
-            let n = bytes.len();
-            return inst.bad_argument(C, format_args!("size = {size} is smaller than the serialized state ({n} bytes, see fmi2SerializedFMUstateSize)"));
-        }
-        // SAFETY: the importer provides `size` writable bytes (NULL checked).
-        let Some(dest) = (unsafe { slice_mut(out as *mut u8, bytes.len()) }) else {
-            return inst.bad_argument(C, format_args!("serializedState is NULL"));
-        };
-        dest.copy_from_slice(&bytes);
-        Status::Ok
+        // SAFETY: forwarded FMI contract of `state` and `out`.
+        unsafe { fmu_states::serialize(inst, C, &state_names::<M>(), state, out as *mut u8, size) }
     };
     // SAFETY: `c` per the FMI contract.
     unsafe { with_instance::<M>(c, C, body) }
@@ -910,34 +1067,9 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         inst.trace(format_args!(
             "fmi2DeSerializeFMUstate(size={size}, {state:?})"
         ));
-        if let Err(s) = inst.begin(C) {
-            return s;
-        }
-        // SAFETY: the importer provides `size` readable bytes (NULL checked).
-        let Some(bytes) = (unsafe { slice(bytes as *const u8, size) }) else {
-            return inst.bad_argument(C, format_args!("serializedState is NULL"));
-        };
-        if state.is_null() {
-            return inst.bad_argument(C, format_args!("FMUstate is NULL"));
-        }
-        let snapshot = match inst.deserialize(C, bytes) {
-            Ok(s) => s,
-            Err(s) => return s,
-        };
-        // SAFETY: non-NULL pointer to the importer's state slot.
-        let slot = unsafe { &mut *state };
-        if slot.is_null() {
-            *slot = new_state(snapshot);
-            return Status::Ok;
-        }
-        // SAFETY: a non-NULL slot holds a state we returned earlier (FMI contract).
-        match unsafe { boxed_state::<M>(*slot) } {
-            Some(b) => {
-                b.snapshot = snapshot;
-                Status::Ok
-            }
-            None => inst.bad_argument(C, format_args!("*FMUstate is not a state of this FMU")),
-        }
+        let names = state_names::<M>();
+        // SAFETY: forwarded FMI contract of `bytes` and `state`.
+        unsafe { fmu_states::deserialize(inst, C, &names, bytes as *const u8, size, state) }
     };
     // SAFETY: `c` per the FMI contract.
     unsafe { with_instance::<M>(c, C, body) }

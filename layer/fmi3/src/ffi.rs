@@ -10,16 +10,17 @@
 //! `fmi3Instance` and `fmi3FMUState` point to tagged boxes (the tag is derived from the
 //! model's instantiation token and differs from the FMI 2.0 front-end's), so a freed or
 //! foreign pointer — another model's or the FMI 2.0 interface's included — is refused
-//! rather than dereferenced as ours. The C-pointer helpers (`slice`, `c_str`) are the FMI
-//! 2.0 front-end's: the ABI of a C array does not depend on the FMI version.
+//! rather than dereferenced as ours. The C-pointer helpers (`slice`, `c_str`) and the
+//! FMU-state functions (`fmu_states`) are the FMI 2.0 front-end's, generic over the state
+//! machine: they differ between the versions in names only.
 #![deny(unsafe_op_in_unsafe_fn)]
 #![deny(clippy::undocumented_unsafe_blocks)]
 
 use crate::abi::*;
 use crate::cs::{refusal, Call, CsState};
 use fmu_core::log::{Category, List, LogSink, Logger};
-use fmu_core::{resources, Instance, Model, Snapshot, StateMachine, Status, VarType};
-use fmu_fmi2::ffi::{c_str, panic_text, slice, slice_mut};
+use fmu_core::{resources, Instance, Model, StateMachine, Status, VarType};
+use fmu_fmi2::ffi::{c_str, fmu_states, panic_text, slice, slice_mut};
 use std::ffi::{c_char, CString};
 use std::fmt;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -42,19 +43,8 @@ pub struct Component<M: Model> {
     strings: Vec<CString>,
 }
 
-/// What an `fmi3FMUState` points to (`repr(C)`: tag first, as for [`Component`]).
-#[repr(C)]
-struct BoxedState<M> {
-    tag: u64,
-    snapshot: Snapshot<M, CsState>,
-}
-
 fn component_tag<M: Model>() -> u64 {
     M::description().tag ^ COMPONENT_TAG
-}
-
-fn state_tag<M: Model>() -> u64 {
-    M::description().tag ^ STATE_TAG
 }
 
 /// The importer's `logMessage` callback and its environment.
@@ -831,57 +821,11 @@ pub unsafe fn set_absent<M: Model>(
 
 // ------------------------------------------------------------------ FMU state
 
-/// The snapshot behind an `fmi3FMUState`, if it is one of ours.
-///
-/// # Safety
-/// `state` must be NULL or a pointer returned by this library's GetFMUState or
-/// DeserializeFMUState and not yet freed (or a foreign object the tag check refuses).
-unsafe fn boxed_state<'a, M: Model>(state: fmi3FMUState) -> Option<&'a mut BoxedState<M>> {
-    if state.is_null() {
-        return None;
-    }
-    // SAFETY: by the contract `state` points to at least an 8-byte tag.
-    if unsafe { *(state as *const u64) } != state_tag::<M>() {
-        return None;
-    }
-    // SAFETY: the tag says this is a live BoxedState<M> of ours.
-    Some(unsafe { &mut *(state as *mut BoxedState<M>) })
-}
-
-fn new_state<M: Model>(snapshot: Snapshot<M, CsState>) -> fmi3FMUState {
-    Box::into_raw(Box::new(BoxedState {
-        tag: state_tag::<M>(),
-        snapshot,
-    })) as fmi3FMUState
-}
-
-/// Fills the importer's state slot: `fill(None)` gives a new state for a NULL slot,
-/// `fill(Some(existing))` updates the state of ours the slot holds (or gives its
-/// replacement). False if the slot holds something that is not a state of this FMU.
-///
-/// # Safety
-/// `slot` non-NULL, pointing to NULL or a pointer from this FMU.
-unsafe fn store<M: Model>(
-    slot: *mut fmi3FMUState,
-    fill: impl FnOnce(Option<&mut Snapshot<M, CsState>>) -> Option<Snapshot<M, CsState>>,
-) -> bool {
-    // SAFETY: non-NULL pointer to the importer's state slot.
-    let slot = unsafe { &mut *slot };
-    if slot.is_null() {
-        if let Some(s) = fill(None) {
-            *slot = new_state(s);
-        }
-        return true;
-    }
-    // SAFETY: a non-NULL slot holds a state we returned earlier (FMI contract), tag-checked.
-    match unsafe { boxed_state::<M>(*slot) } {
-        Some(b) => {
-            if let Some(s) = fill(Some(&mut b.snapshot)) {
-                b.snapshot = s;
-            }
-            true
-        }
-        None => false,
+fn state_names<M: Model>() -> fmu_states::Names {
+    fmu_states::Names {
+        arg: "FMUState",
+        size_function: "fmi3SerializedFMUStateSize",
+        tag: M::description().tag ^ STATE_TAG,
     }
 }
 
@@ -892,24 +836,8 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState)
     const C: Call = Call::GetFMUState;
     let body = |inst: &mut Inst<M>| {
         inst.trace(format_args!("fmi3GetFMUState({state:?})"));
-        if let Err(s) = inst.begin(C) {
-            return s;
-        }
-        if state.is_null() {
-            return inst.bad_argument(C, format_args!("FMUState is NULL"));
-        }
-        let fill = |existing: Option<&mut Snapshot<M, CsState>>| match existing {
-            Some(s) => {
-                inst.snapshot_into(s);
-                None
-            }
-            None => Some(inst.snapshot()),
-        };
-        // SAFETY: non-NULL slot per the FMI contract.
-        if unsafe { store(state, fill) } {
-            return Status::Ok;
-        }
-        inst.bad_argument(C, format_args!("*FMUState is not a state of this FMU"))
+        // SAFETY: forwarded FMI contract of `state`.
+        unsafe { fmu_states::get(inst, C, &state_names::<M>(), state) }
     };
     // SAFETY: `c` per the FMI contract.
     unsafe { with_instance::<M>(c, C, body) }
@@ -921,20 +849,8 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, state: fmi3FMUState) -> f
     const C: Call = Call::SetFMUState;
     let body = |inst: &mut Inst<M>| {
         inst.trace(format_args!("fmi3SetFMUState({state:?})"));
-        if let Err(s) = inst.begin(C) {
-            return s;
-        }
-        // SAFETY: a state we returned earlier, or NULL (checked).
-        match unsafe { boxed_state::<M>(state) } {
-            Some(b) => {
-                inst.restore(&b.snapshot);
-                Status::Ok
-            }
-            None => inst.bad_argument(
-                C,
-                format_args!("FMUState is NULL or not a state of this FMU"),
-            ),
-        }
+        // SAFETY: forwarded FMI contract of `state`.
+        unsafe { fmu_states::set(inst, C, &state_names::<M>(), state) }
     };
     // SAFETY: `c` per the FMI contract.
     unsafe { with_instance::<M>(c, C, body) }
@@ -947,51 +863,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi3Instance, state: *mut fmi3FMUState
     const C: Call = Call::FreeFMUState;
     let body = |inst: &mut Inst<M>| {
         inst.trace(format_args!("fmi3FreeFMUState({state:?})"));
-        if let Err(s) = inst.begin(C) {
-            return s;
-        }
-        if state.is_null() {
-            return inst.bad_argument(C, format_args!("FMUState is NULL"));
-        }
-        // SAFETY: non-NULL pointer to the importer's state slot.
-        let slot = unsafe { &mut *state };
-        if slot.is_null() {
-            return Status::Ok;
-        }
-        // SAFETY: a state we returned earlier (FMI contract), tag-checked.
-        match unsafe { boxed_state::<M>(*slot) } {
-            Some(b) => {
-                b.tag = 0;
-                // SAFETY: allocated by Box::into_raw in `new_state`, freed once here.
-                drop(unsafe { Box::from_raw(*slot as *mut BoxedState<M>) });
-                *slot = std::ptr::null_mut();
-                Status::Ok
-            }
-            None => inst.bad_argument(C, format_args!("*FMUState is not a state of this FMU")),
-        }
+        // SAFETY: forwarded FMI contract of `state`.
+        unsafe { fmu_states::free(inst, C, &state_names::<M>(), state) }
     };
     // SAFETY: `c` per the FMI contract.
     unsafe { with_instance::<M>(c, C, body) }
-}
-
-/// The serialized bytes of a state of ours, or the error.
-///
-/// # Safety
-/// As [`boxed_state`].
-unsafe fn serialized<M: Model>(
-    inst: &mut Inst<M>,
-    call: Call,
-    state: fmi3FMUState,
-) -> Result<Vec<u8>, Status> {
-    inst.begin(call)?;
-    // SAFETY: forwarded contract (NULL and tag checked).
-    let Some(b) = (unsafe { boxed_state::<M>(state) }) else {
-        return Err(inst.bad_argument(
-            call,
-            format_args!("FMUState is NULL or not a state of this FMU"),
-        ));
-    };
-    inst.serialize(call, &b.snapshot)
 }
 
 /// # Safety
@@ -1005,17 +881,8 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     const C: Call = Call::SerializedFMUStateSize;
     let body = |inst: &mut Inst<M>| {
         inst.trace(format_args!("fmi3SerializedFMUStateSize({state:?})"));
-        // SAFETY: forwarded contract of `state`.
-        let bytes = match unsafe { serialized(inst, C, state) } {
-            Ok(b) => b,
-            Err(s) => return s,
-        };
-        if size.is_null() {
-            return inst.bad_argument(C, format_args!("size is NULL"));
-        }
-        // SAFETY: non-NULL pointer to the importer's size_t.
-        unsafe { *size = bytes.len() };
-        Status::Ok
+        // SAFETY: forwarded FMI contract of `state` and `size`.
+        unsafe { fmu_states::size(inst, C, &state_names::<M>(), state, size) }
     };
     // SAFETY: `c` per the FMI contract.
     unsafe { with_instance::<M>(c, C, body) }
@@ -1035,21 +902,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
         inst.trace(format_args!(
             "fmi3SerializeFMUState({state:?}, size={size})"
         ));
-        // SAFETY: forwarded contract of `state`.
-        let bytes = match unsafe { serialized(inst, C, state) } {
-            Ok(b) => b,
-            Err(s) => return s,
-        };
-        if size < bytes.len() {
-            let n = bytes.len();
-            return inst.bad_argument(C, format_args!("size = {size} is smaller than the serialized state ({n} bytes, see fmi3SerializedFMUStateSize)"));
-        }
-        // SAFETY: the importer provides `size` writable bytes (NULL checked).
-        let Some(dest) = (unsafe { slice_mut(out, bytes.len()) }) else {
-            return inst.bad_argument(C, format_args!("serializedState is NULL"));
-        };
-        dest.copy_from_slice(&bytes);
-        Status::Ok
+        // SAFETY: forwarded FMI contract of `state` and `out`.
+        unsafe { fmu_states::serialize(inst, C, &state_names::<M>(), state, out, size) }
     };
     // SAFETY: `c` per the FMI contract.
     unsafe { with_instance::<M>(c, C, body) }
@@ -1069,25 +923,9 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         inst.trace(format_args!(
             "fmi3DeserializeFMUState(size={size}, {state:?})"
         ));
-        if let Err(s) = inst.begin(C) {
-            return s;
-        }
-        // SAFETY: the importer provides `size` readable bytes (NULL checked).
-        let Some(bytes) = (unsafe { slice(bytes, size) }) else {
-            return inst.bad_argument(C, format_args!("serializedState is NULL"));
-        };
-        if state.is_null() {
-            return inst.bad_argument(C, format_args!("FMUState is NULL"));
-        }
-        let snapshot = match inst.deserialize(C, bytes) {
-            Ok(s) => s,
-            Err(s) => return s,
-        };
-        // SAFETY: non-NULL slot per the FMI contract.
-        if unsafe { store(state, |_| Some(snapshot)) } {
-            return Status::Ok;
-        }
-        inst.bad_argument(C, format_args!("*FMUState is not a state of this FMU"))
+        let names = state_names::<M>();
+        // SAFETY: forwarded FMI contract of `bytes` and `state`.
+        unsafe { fmu_states::deserialize(inst, C, &names, bytes, size, state) }
     };
     // SAFETY: `c` per the FMI contract.
     unsafe { with_instance::<M>(c, C, body) }
