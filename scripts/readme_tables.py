@@ -217,7 +217,8 @@ TARGETS = {
                   "example_rules": example_rules},
     "docs/VARIABLES.md": {"variables": variable_tables, "enumerations": enumerations,
                           "log_categories": log_categories},
-    "docs/BAD_INPUTS.md": {"bad_inputs": bad_inputs},
+    "docs/BAD_INPUTS.md": {"bad_inputs": bad_inputs,
+                           "bad_inputs_fmi3": functools.partial(bad_inputs, "tests/data/bad_inputs_fmi3.toml")},
     "docs/RULEBASE.md": {"rulebase": rule_base},
     "docs/MODEL.md": {"parameters": model_parameters},
     "docs/VEHICLE.md": {
