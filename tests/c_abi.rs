@@ -7,7 +7,7 @@
 //! types as errors. The compiler already checked each exported Rust function against its
 //! `fmi2XxxFn` (`export_fmi2!`), so any drift between the exports and the standard fails
 //! here. The program is then linked against each FMU's library (HybridTransmission,
-//! RoadVehicle, Driver) and run.
+//! RoadVehicle, Driver, and the layer's test model Counter) and run.
 //!
 //! Header directory: `FMI2_HEADERS`, else `<fmpy>/c-code` found with the interpreter from
 //! `PYTHON`, else `<repo>/.venv/bin/python`, else `python3`. Not finding it is a failure.
@@ -15,8 +15,8 @@
 mod common;
 use common::*;
 
-/// Every FMU of the workspace.
-const TARGETS: [&Target; 3] = [&HYBRID_TRANSMISSION, &ROAD_VEHICLE, &DRIVER];
+/// Every FMU of the workspace, and the layer's test model.
+const TARGETS: [&Target; 4] = [&HYBRID_TRANSMISSION, &ROAD_VEHICLE, &DRIVER, &COUNTER];
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

@@ -3,6 +3,7 @@
 
 mod common;
 use common::*;
+use model::DrivingCondition;
 
 const STEPS: usize = 1000; // 0 → 10 s
 const SNAP: usize = 500; // snapshot at 5 s (after 500 steps)
@@ -262,4 +263,214 @@ fn a_state_taken_in_initialization_mode_after_a_getter_deserializes() {
     assert_eq!(other.free_state(&mut state), OK);
     assert_eq!(other.exit_init(), OK, "{}", other.log.dump());
     assert_eq!(other.do_step(0.0, 0.1), OK, "{}", other.log.dump());
+}
+
+// ---------------------------------------------------------------- snapshots in every mode
+
+use common::every_mode_inputs as drive;
+
+/// Steps of [`H`] of the drive through every mode ([`drive`]).
+const DRIVE_STEPS: usize = EVERY_MODE_STEPS;
+/// Steps compared after each restore.
+const REPLAY: usize = 400;
+
+/// The drive's inputs `shift` steps later (a different history to roll back from).
+fn shifted(shift: usize) -> impl Fn(usize) -> [f64; 8] {
+    move |k| drive((k + shift) % DRIVE_STEPS)
+}
+
+/// Runs steps `from..to` with `inputs`, returning every output (all types) after each step,
+/// the String parameter's value appended as bytes (the only String variable).
+#[track_caller]
+fn run_all(
+    fmu: &Fmu,
+    from: usize,
+    to: usize,
+    inputs: &impl Fn(usize) -> [f64; 8],
+) -> Vec<Vec<u64>> {
+    (from..to)
+        .map(|k| {
+            fmu.set_inputs(&inputs(k));
+            let s = fmu.do_step(time_of(k), H);
+            assert_eq!(s, OK, "DoStep at step {k}:\n{}", fmu.log.dump());
+            row(fmu)
+        })
+        .collect()
+}
+
+/// Every output now ([`Fmu::all_outputs`]) and the String variable's bytes.
+#[track_caller]
+fn row(fmu: &Fmu) -> Vec<u64> {
+    let mut r = fmu.all_outputs();
+    let (s, text) = fmu.get_string(VR_RULEBASE);
+    assert_eq!(s, OK, "fmi2GetString:\n{}", fmu.log.dump());
+    r.extend(text.expect("a string").bytes().map(u64::from));
+    r
+}
+
+/// The value of output `name` in a row of [`row`] (Booleans and Integers as numbers).
+fn value(r: &[u64], name: &str) -> f64 {
+    let vr = HYBRID_TRANSMISSION.vr(name);
+    let j = output_vrs()
+        .iter()
+        .position(|&v| v == vr)
+        .expect("an output");
+    if j < output_groups().0.len() {
+        f64::from_bits(r[j])
+    } else {
+        r[j] as u32 as i32 as f64
+    }
+}
+
+/// The value of a DrivingCondition (the model's enumeration, as fmi2GetInteger reads it).
+fn condition(c: model::DrivingCondition) -> f64 {
+    f64::from(i32::from(c))
+}
+
+/// A mode to snapshot in: the step after which the state is taken, and what shows that the
+/// model is in that mode there (checked on the uninterrupted run).
+struct Mode {
+    name: &'static str,
+    step: usize,
+    holds: fn(&[u64]) -> bool,
+}
+
+const MODES: &[Mode] = &[
+    Mode {
+        name: "wheels stuck at idle",
+        step: 60,
+        holds: |r| {
+            value(r, "wheel_stuck") == 1.0
+                && value(r, "driving_condition") == condition(DrivingCondition::Idling)
+        },
+    },
+    Mode {
+        name: "mid pedal-rate window",
+        step: 106,
+        holds: |r| value(r, "flc.accelerator_rate") > 0.0 && value(r, "flc.accelerator") > 0.0,
+    },
+    Mode {
+        name: "mid brake",
+        step: 410,
+        holds: |r| {
+            value(r, "driving_condition") == condition(DrivingCondition::Decelerating)
+                && value(r, "flc.brake") > 0.0
+                && value(r, "wheel_speed") > 0.1
+        },
+    },
+    Mode {
+        name: "reverse",
+        step: 1000,
+        holds: |r| {
+            value(r, "reverse_engaged") == 1.0
+                && value(r, "driving_condition") == condition(DrivingCondition::Reversing)
+                && value(r, "wheel_speed") < -0.1
+        },
+    },
+    Mode {
+        name: "clutch locked after an engine failure",
+        step: 1700,
+        holds: |r| {
+            value(r, "engine_clutch_locked") == 1.0
+                && value(r, "engine_enabled") == 0.0
+                && value(r, "engine_speed") == 0.0
+                && value(r, "wheel_speed") > 0.1
+        },
+    },
+    Mode {
+        name: "robot mode, brake pedal ignored",
+        step: 2000,
+        // The brake pedal is pressed: only robot mode holds the command's target.
+        holds: |r| value(r, "speed_target") > 2.5 && value(r, "wheel_speed") > 2.5,
+    },
+];
+
+/// Every output of a row by name, for messages.
+fn named(r: &[u64]) -> Vec<(&'static str, f64)> {
+    output_vrs()
+        .iter()
+        .map(|&vr| {
+            let name = VARIABLES.iter().find(|v| v.vr == vr).expect("vr").name;
+            (name, value(r, name))
+        })
+        .collect()
+}
+
+/// The uninterrupted drive, checked to reach each mode at its step.
+fn drive_reference() -> Vec<Vec<u64>> {
+    let fmu = Fmu::initialized("drive", None);
+    let rows = run_all(&fmu, 0, DRIVE_STEPS, &drive);
+    for m in MODES {
+        let r = &rows[m.step - 1];
+        assert!(
+            (m.holds)(r),
+            "the drive is not in mode '{}' after step {}: {:?}",
+            m.name,
+            m.step,
+            named(r)
+        );
+    }
+    rows
+}
+
+/// After restoring the state taken at `m.step`, `fmu` reads that step's outputs and replays
+/// [`REPLAY`] steps of the drive bit for bit, every type.
+#[track_caller]
+fn assert_resumes(fmu: &Fmu, expected: &[Vec<u64>], m: &Mode, how: &str) {
+    let what = format!("{how} in mode '{}'", m.name);
+    assert_same_outputs(
+        &format!("{what}: outputs right after the restore"),
+        &expected[m.step - 1..m.step],
+        &[row(fmu)],
+        H,
+    );
+    let to = (m.step + REPLAY).min(DRIVE_STEPS);
+    let replay = run_all(fmu, m.step, to, &drive);
+    assert_same_outputs(&what, &expected[m.step..to], &replay, H);
+}
+
+#[test]
+fn get_set_state_in_every_mode_replays_bit_for_bit() {
+    let expected = drive_reference();
+    for m in MODES {
+        let fmu = Fmu::initialized(m.name, None);
+        run_all(&fmu, 0, m.step, &drive);
+        let mut state: FmuState = std::ptr::null_mut();
+        assert_eq!(fmu.get_state(&mut state), OK, "{}", fmu.log.dump());
+        // Leave the mode: drive on with other inputs, then roll back.
+        run_all(&fmu, m.step, m.step + 300, &shifted(700));
+        assert_eq!(fmu.set_state(state), OK, "{}", fmu.log.dump());
+        assert_resumes(&fmu, &expected, m, "GetFMUstate/SetFMUstate");
+        assert_eq!(fmu.free_state(&mut state), OK);
+    }
+}
+
+#[test]
+fn serialized_state_in_every_mode_continues_in_another_instance() {
+    let expected = drive_reference();
+    for m in MODES {
+        let bytes = {
+            let src = Fmu::initialized(m.name, None);
+            run_all(&src, 0, m.step, &drive);
+            src.state_bytes()
+        };
+        // An instance with another history: the restore must replace all of it.
+        let other = Fmu::initialized("other", None);
+        run_all(&other, 0, 500, &shifted(1500));
+        let mut state: FmuState = std::ptr::null_mut();
+        assert_eq!(
+            other.deserialize(&bytes, &mut state),
+            OK,
+            "{}",
+            other.log.dump()
+        );
+        assert_eq!(other.set_state(state), OK, "{}", other.log.dump());
+        assert_eq!(other.free_state(&mut state), OK);
+        assert_resumes(
+            &other,
+            &expected,
+            m,
+            "SerializeFMUstate/DeSerializeFMUstate",
+        );
+    }
 }

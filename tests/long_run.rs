@@ -1,7 +1,8 @@
 //! One hour of simulated time at 1 ms (3.6e6 fmi2DoStep calls) through the C ABI, with random
 //! but legal inputs from a seeded generator: no NaN/Inf, no growth of the gear-equation
-//! residual, no drift of a stuck wheel, the energy balance within 1e-6 of the throughput,
-//! and a flat heap.
+//! residual (the gains from the teeth this test writes, not read from the FMU), no drift of a
+//! stuck wheel, the energy balance within 1e-8 of the throughput, and a heap that does not
+//! grow.
 //!
 //! Too slow for a debug build (minutes): CI runs it with
 //! `cargo test --release --test long_run` (scripts/test.sh).
@@ -23,7 +24,18 @@ const VR_KINETIC_ENERGY: Vr = 118;
 const VR_LOSS_ENERGY: Vr = 119;
 const VR_LOAD_ENERGY: Vr = 120;
 const VR_WHEEL_STUCK: Vr = 121;
-const VR_K_RING: Vr = 204;
+
+/// The teeth this test gives the gear (sun N2, planet N4, ring N5 = N2 + 2·N4), and the gains
+/// they imply (docs/MODEL.md §2.1): ω_arm = k_ring·ω5 + k_sun·ω2.
+const TEETH: (i32, i32, i32) = (39, 16, 71);
+const K_SUN: f64 = TEETH.0 as f64 / (TEETH.0 + TEETH.2) as f64;
+const K_RING: f64 = TEETH.2 as f64 / (TEETH.0 + TEETH.2) as f64;
+const VR_N_PLANET: Vr = 201;
+
+/// The energy residual allowed, relative to the throughput. The balance of docs/MODEL.md
+/// §2.8 holds to the integration error, which the fixed step keeps far below this; the slack
+/// above it covers rounding summed over 3.6e6 steps on another libm or CPU.
+const ENERGY_RELATIVE: f64 = 1e-8;
 
 /// SplitMix64: a small, seeded, well-mixed generator (the run must be reproducible).
 struct Rng(u64);
@@ -97,8 +109,17 @@ fn one_hour_at_1_ms_with_random_legal_inputs() {
         logging_on: false,
         ..Options::default()
     });
-    fmu.init(0.0, Some(STEPS as f64 * STEP));
-    let (k_sun, k_ring) = (fmu.real(VR_K_SUN), fmu.real(VR_K_RING));
+    assert_eq!(fmu.setup(0.0, Some(STEPS as f64 * STEP)), OK);
+    for (vr, n) in [
+        (VR_N_SUN, TEETH.0),
+        (VR_N_PLANET, TEETH.1),
+        (VR_N_RING, TEETH.2),
+    ] {
+        assert_eq!(fmu.set_integer(vr, n), OK, "{}", fmu.log.dump());
+    }
+    assert_eq!(fmu.enter_init(), OK, "{}", fmu.log.dump());
+    assert_eq!(fmu.exit_init(), OK, "{}", fmu.log.dump());
+    let (k_sun, k_ring) = (K_SUN, K_RING);
     let outs = real_outputs();
     let col = |vr| column(&outs, vr);
     let (i_e, i_m, i_w, i_angle) = (
@@ -259,12 +280,14 @@ fn one_hour_at_1_ms_with_random_legal_inputs() {
     assert!(drift <= 1e-12, "a stuck wheel drifted by {drift:e} rad");
     assert_eq!(stuck_speed, 0.0, "a stuck wheel reported a nonzero speed");
     assert!(
-        energy_worst <= 1e-6 * throughput,
+        energy_worst <= ENERGY_RELATIVE * throughput,
         "energy residual {energy_worst:e} J vs throughput {throughput} J"
     );
     assert!(heap_first > 0, "mallinfo2 reports no heap");
+    // Nothing on the step path allocates (tests/no_alloc.rs) and every buffer this loop
+    // takes is freed before the next sample, so the heap in use must not grow at all.
     assert!(
-        heap_last <= heap_first + 64 * 1024,
+        heap_last <= heap_first,
         "heap grew from {heap_first} to {heap_last} bytes"
     );
 }

@@ -4,6 +4,8 @@
 //!
 //! Counting per thread keeps the other tests' threads (and the harness) out of the count.
 
+mod common;
+
 use fmu_core::{Causality, VarType};
 use fmu_fmi2::abi::{fmi2CallbackFunctions, fmi2Component};
 use hybrid_transmission::fmi2 as ffi;
@@ -218,17 +220,148 @@ fn hot_path_does_not_allocate_with_logging_off() {
 /// (`logCalls` and `logEvents` do format a message per call or event, and allocate.)
 #[test]
 fn hot_path_does_not_allocate_with_status_logging_on() {
-    check(Some(&[
-        "logStatusWarning",
-        "logStatusDiscard",
-        "logStatusError",
-        "logStatusFatal",
-    ]));
+    check(Some(STATUS_CATEGORIES));
 }
+
+/// The status categories: what an importer shows by default.
+const STATUS_CATEGORIES: &[&str] = &[
+    "logStatusWarning",
+    "logStatusDiscard",
+    "logStatusError",
+    "logStatusFatal",
+];
 
 /// The counter sees this thread's allocations (otherwise the tests above prove nothing).
 #[test]
 fn the_counter_counts() {
     let n = allocations_during(|| drop(std::hint::black_box(vec![1u8; 16])));
     assert_eq!(n, 1);
+}
+
+/// Value references of the outputs read with fmi2GetInteger and fmi2GetBoolean.
+fn discrete_outputs(ty: &[VarType]) -> Vec<u32> {
+    DESCRIPTION
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output && ty.contains(&v.ty))
+        .map(|v| v.vr)
+        .collect()
+}
+
+fn vr(name: &str) -> u32 {
+    DESCRIPTION
+        .variables
+        .iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .vr
+}
+
+/// Every mode of [`common::every_mode_inputs`] (at 1 ms: ten steps per row) through
+/// SetReal, SetBoolean, DoStep, GetReal, GetInteger and GetBoolean: the wheels stuck, the
+/// clutch locked after an engine failure, reverse, robot mode and a load torque allocate
+/// nothing either; each mode is seen in the counted stretch.
+#[test]
+fn no_mode_allocates() {
+    let calls = Cell::new(0);
+    let c = instance(true, &calls);
+    let status: Vec<CString> = STATUS_CATEGORIES
+        .iter()
+        .map(|s| CString::new(*s).unwrap())
+        .collect();
+    let ptrs: Vec<*const c_char> = status.iter().map(|s| s.as_ptr()).collect();
+    // SAFETY: live component; `ptrs` holds `ptrs.len()` valid strings.
+    assert_eq!(
+        unsafe { ffi::fmi2SetDebugLogging(c, 1, ptrs.len(), ptrs.as_ptr()) },
+        0
+    );
+    let (real_in, bool_in): (Vec<usize>, Vec<usize>) =
+        (0..8).partition(|&i| !common::INPUT_IS_BOOLEAN[i]);
+    let real_vrs: Vec<u32> = real_in.iter().map(|&i| common::INPUT_VRS[i]).collect();
+    let bool_vrs: Vec<u32> = bool_in.iter().map(|&i| common::INPUT_VRS[i]).collect();
+    let outs = real_outputs();
+    let ints = discrete_outputs(&[VarType::Integer, VarType::Enumeration]);
+    let bools = discrete_outputs(&[VarType::Boolean]);
+    let col = |vrs: &[u32], name: &str| vrs.iter().position(|&v| v == vr(name)).unwrap();
+    let (i_w, i_e) = (col(&outs, "wheel_speed"), col(&outs, "engine_speed"));
+    let (i_stuck, i_locked, i_enabled, i_rev) = (
+        col(&bools, "wheel_stuck"),
+        col(&bools, "engine_clutch_locked"),
+        col(&bools, "engine_enabled"),
+        col(&bools, "reverse_engaged"),
+    );
+    let i_cond = col(&ints, "driving_condition");
+    let decelerating = i32::from(model::DrivingCondition::Decelerating);
+    let (mut y, mut n, mut b) = (
+        vec![0.0; outs.len()],
+        vec![0; ints.len()],
+        vec![0; bools.len()],
+    );
+    let (mut u, mut v) = (vec![0.0; real_vrs.len()], vec![0; bool_vrs.len()]);
+    // [stuck, braking, reverse, clutch locked on the ring alone, robot mode, load torque]
+    let mut seen = [false; 6];
+    let warm_up = 1000;
+    let mut step = |k: usize, seen: &mut [bool; 6]| {
+        let x = common::every_mode_inputs(k / 10);
+        for (j, &i) in real_in.iter().enumerate() {
+            u[j] = x[i];
+        }
+        for (j, &i) in bool_in.iter().enumerate() {
+            v[j] = c_int::from(x[i] != 0.0);
+        }
+        // SAFETY: live component; arrays of the stated lengths.
+        unsafe {
+            assert_eq!(
+                ffi::fmi2SetReal(c, real_vrs.as_ptr(), u.len(), u.as_ptr()),
+                0
+            );
+            assert_eq!(
+                ffi::fmi2SetBoolean(c, bool_vrs.as_ptr(), v.len(), v.as_ptr()),
+                0
+            );
+            assert_eq!(ffi::fmi2DoStep(c, k as f64 * 1e-3, 1e-3, 1), 0, "step {k}");
+            assert_eq!(
+                ffi::fmi2GetReal(c, outs.as_ptr(), outs.len(), y.as_mut_ptr()),
+                0
+            );
+            assert_eq!(
+                ffi::fmi2GetInteger(c, ints.as_ptr(), ints.len(), n.as_mut_ptr()),
+                0
+            );
+            assert_eq!(
+                ffi::fmi2GetBoolean(c, bools.as_ptr(), bools.len(), b.as_mut_ptr()),
+                0
+            );
+        }
+        let rolling = y[i_w].abs() > 0.1;
+        seen[0] |= b[i_stuck] != 0;
+        seen[1] |= n[i_cond] == decelerating && x[2] > 0.0 && rolling;
+        seen[2] |= b[i_rev] != 0 && y[i_w] < -0.1;
+        seen[3] |= b[i_locked] != 0 && b[i_enabled] == 0 && y[i_e] == 0.0 && rolling;
+        seen[4] |= x[5] != 0.0 && x[2] > 0.0 && y[i_w] > 0.5;
+        seen[5] |= x[7] != 0.0 && rolling;
+    };
+    let mut ignored = [false; 6];
+    for k in 0..warm_up {
+        step(k, &mut ignored);
+    }
+    let total = common::EVERY_MODE_STEPS * 10;
+    let allocations = allocations_during(|| {
+        for k in warm_up..total {
+            step(k, &mut seen);
+        }
+    });
+    // SAFETY: live component, not used afterwards.
+    unsafe { ffi::fmi2FreeInstance(c) };
+    assert_eq!(
+        seen, [true; 6],
+        "[stuck, braking, reverse, clutch locked, robot mode, load torque] reached"
+    );
+    assert_eq!(
+        allocations,
+        0,
+        "{allocations} heap allocations in {} steps through every mode",
+        total - warm_up
+    );
+    assert_eq!(calls.get(), 0, "a legal drive logs no warning or error");
 }

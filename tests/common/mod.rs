@@ -359,6 +359,8 @@ impl std::fmt::Debug for Loaded {
 pub static HYBRID_TRANSMISSION: Target = Target::new("hybrid_transmission", "resources");
 pub static ROAD_VEHICLE: Target = Target::new("road_vehicle", "fmus/road_vehicle/resources");
 pub static DRIVER: Target = Target::new("driver", "fmus/driver/resources");
+/// The layer's test model (tests/counter_fmu): never shipped; it can panic inside do_step.
+pub static COUNTER: Target = Target::new("counter_fmu", "tests/counter_fmu/resources");
 
 impl Target {
     const fn new(package: &'static str, resources: &'static str) -> Target {
@@ -1302,5 +1304,28 @@ pub unsafe fn call_every_function_in(a: &Api, c: Component) -> Vec<(&'static str
                 (a.get_string_status)(c, DO_STEP_STATUS, &mut string),
             ),
         ]
+    }
+}
+
+// ---------------------------------------------------------------- a drive through every mode
+
+/// Steps of 0.01 s of [`every_mode_inputs`].
+pub const EVERY_MODE_STEPS: usize = 2400;
+
+/// A drive through every mode, the inputs held over step `k` of 0.01 s (in the order of
+/// [`INPUT_VRS`]): idle with the wheels stuck, a pedal press (the rate window filling) with
+/// a load, braking to a stop, reversing, braking to a stop, an engine failure with the ring
+/// driving alone (clutch locked), and robot mode with the brake pedal pressed (ignored) and
+/// a pushing load.
+pub fn every_mode_inputs(k: usize) -> [f64; 8] {
+    // [ignition, accelerator, brake, reverse, engine_failed, autonomous, speed_command, load]
+    match k {
+        0..=99 => [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        100..=399 => [1.0, 0.7, 0.0, 0.0, 0.0, 0.0, 0.0, 0.1],
+        400..=699 => [1.0, 0.0, 0.6, 0.0, 0.0, 0.0, 0.0, 0.0],
+        700..=1099 => [1.0, 0.4, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+        1100..=1399 => [1.0, 0.0, 0.8, 0.0, 0.0, 0.0, 0.0, 0.0],
+        1400..=1799 => [1.0, 0.6, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+        _ => [1.0, 0.0, 0.9, 0.0, 0.0, 1.0, 3.0, -0.1],
     }
 }

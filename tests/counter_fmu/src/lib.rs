@@ -1,0 +1,70 @@
+//! Counter: a test model of the FMI layer, never packed or shipped (no
+//! `[package.metadata.fmu]`). It shows that a new FMU is a [`fmu_core::Model`], a
+//! `variables.toml` and `export_fmi2!`, with no FFI of its own, and it has a test-only way to
+//! panic inside `do_step` (`panic_at_step`), so that `tests/panic.rs` can prove a panic is
+//! contained by the front-end.
+
+use fmu_core::{Model, ModelError, Report, Restored};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+include!(concat!(env!("OUT_DIR"), "/bindings.rs"));
+
+fmu_fmi2::export_fmi2!(Counter);
+
+/// The text of the test-only panic (tests look for it in the logged message).
+pub const PANIC_MESSAGE: &str = "counter_fmu: the test-only panic_at_step was reached";
+
+/// One instance: the fields the variable table binds.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Counter {
+    /// `increment`: added to `count` at every step.
+    pub increment: f64,
+    /// `panic_at_step`: the step (1, 2, …) inside which `do_step` panics; 0 never.
+    pub panic_at_step: i32,
+    /// `count`: the sum of the increments so far.
+    pub count: f64,
+    /// `steps`: the steps taken so far.
+    pub steps: i32,
+}
+
+impl Model for Counter {
+    const MAX_TIME: f64 = 1e10;
+
+    type Saved = Self;
+
+    fn save(&self) -> Self {
+        self.clone()
+    }
+
+    fn restore(saved: Self, _at: &Restored) -> Result<Self, ModelError> {
+        if saved.steps < 0 {
+            return Err(ModelError(format!("steps = {} is negative", saved.steps)));
+        }
+        Ok(saved)
+    }
+
+    fn instantiate(_resources: &Path) -> Result<Self, ModelError> {
+        Ok(Counter::default())
+    }
+
+    fn initialize(
+        &mut self,
+        _start_time: f64,
+        _resources: &Path,
+        _report: &mut Report<'_>,
+    ) -> Result<(), ModelError> {
+        self.count = 0.0;
+        self.steps = 0;
+        Ok(())
+    }
+
+    fn do_step(&mut self, _t: f64, _h: f64, _report: &mut Report<'_>) -> Result<(), ModelError> {
+        self.steps = self.steps.saturating_add(1);
+        if self.steps == self.panic_at_step {
+            panic!("{PANIC_MESSAGE} (step {})", self.steps);
+        }
+        self.count += self.increment;
+        Ok(())
+    }
+}

@@ -1,0 +1,173 @@
+//! A panic inside the model is contained by the front-end: the call returns Fatal, the message
+//! (with the panic's text) is logged, the process lives, the instance refuses every further
+//! call but fmi2FreeInstance, and other instances of the library go on.
+//!
+//! The panicking model is the layer's test model `tests/counter_fmu` (never shipped), which
+//! panics inside `do_step` at the step its input `panic_at_step` names. Each FMI front-end
+//! has one function that drives the panic through its C ABI and returns an [`Outcome`]; the
+//! checks on it are shared ([`assert_contained`]).
+
+mod common;
+use common::*;
+
+/// What the model's panic message contains (`counter_fmu::PANIC_MESSAGE`: the test model
+/// cannot be linked beside HybridTransmission, both export the FMI symbols).
+const PANIC_TEXT: &str = "the test-only panic_at_step was reached";
+/// The step inside which the model panics.
+const PANIC_STEP: i32 = 3;
+
+/// What a front-end did around a panic inside its step function.
+struct Outcome {
+    /// Status of each step call, the last being the one that panicked.
+    steps: Vec<Status>,
+    /// The messages the panicking instance logged, and their statuses.
+    log: Vec<LogEntry>,
+    /// (function, status) of every further call on the panicked instance.
+    later: Vec<(&'static str, Status)>,
+    /// The counter of a second instance of the same library, stepped after the panic, and
+    /// how many steps it took.
+    other: (f64, i32),
+}
+
+#[track_caller]
+fn assert_contained(front_end: &str, o: &Outcome) {
+    let n = PANIC_STEP as usize;
+    assert_eq!(o.steps.len(), n, "{front_end}: step calls");
+    assert!(
+        o.steps[..n - 1].iter().all(|&s| s == OK),
+        "{front_end}: the steps before the panic: {:?}",
+        o.steps
+    );
+    assert_eq!(
+        o.steps[n - 1],
+        FATAL,
+        "{front_end}: the step that panicked returns Fatal"
+    );
+    let fatal = o
+        .log
+        .iter()
+        .find(|e| e.status == FATAL && e.message.contains(PANIC_TEXT))
+        .unwrap_or_else(|| {
+            panic!(
+                "{front_end}: no Fatal message with the panic's text; logged: {:#?}",
+                o.log
+            )
+        });
+    assert!(
+        fatal.message.contains("DoStep"),
+        "{front_end}: the message names the function: {}",
+        fatal.message
+    );
+    assert!(
+        !o.later.is_empty(),
+        "{front_end}: no call was tried after the panic"
+    );
+    for &(function, status) in &o.later {
+        // FMI 2.0 §2.1.3 / FMI 3.0 §2.2.3: after Fatal only freeing the instance is allowed;
+        // the layer answers every other call with Fatal (Error would be legal too).
+        assert!(
+            status == FATAL || status == ERROR,
+            "{front_end}: {function} after the panic returned {status}"
+        );
+    }
+    assert!(
+        o.later
+            .iter()
+            .any(|&(f, s)| f.ends_with("DoStep") && s == FATAL),
+        "{front_end}: a further step returns Fatal: {:?}",
+        o.later
+    );
+    assert_eq!(
+        o.other,
+        (2.0 * 5.0, 5),
+        "{front_end}: another instance of the library steps on after the panic"
+    );
+}
+
+const VR_INCREMENT: Vr = 1;
+const VR_PANIC_AT_STEP: Vr = 2;
+const VR_COUNT: Vr = 100;
+const VR_STEPS: Vr = 101;
+
+/// FMI 2.0: the counter panics inside its third fmi2DoStep.
+fn fmi2_outcome() -> Outcome {
+    let other = Fmu::with(&Options::of(&COUNTER, "other"));
+    other.init(0.0, None);
+    assert_eq!(other.set_real(VR_INCREMENT, 2.0), OK);
+
+    let fmu = Fmu::with(&Options::of(&COUNTER, "panicking"));
+    assert_eq!(fmu.set_integer(VR_PANIC_AT_STEP, PANIC_STEP), OK);
+    fmu.init(0.0, None);
+    let mut steps = Vec::new();
+    for k in 0..PANIC_STEP {
+        let s = fmu.do_step(k as f64 * 0.1, 0.1);
+        steps.push(s);
+        if s != OK {
+            break;
+        }
+    }
+    // SAFETY: a live instance of COUNTER's library (Fatal, not freed).
+    let later = unsafe { call_every_function_in(fmu.api, fmu.c) };
+    let log = fmu.log.entries();
+    drop(fmu); // fmi2FreeInstance of the panicked instance
+
+    for k in 0..5 {
+        assert_eq!(
+            other.do_step(k as f64 * 0.1, 0.1),
+            OK,
+            "{}",
+            other.log.dump()
+        );
+    }
+    let (s, count) = other.get_reals(&[VR_COUNT]);
+    assert_eq!(s, OK);
+    let (s, n) = other.get_integer(VR_STEPS);
+    assert_eq!(s, OK);
+    Outcome {
+        steps,
+        log,
+        later,
+        other: (count[0], n),
+    }
+}
+
+#[test]
+fn fmi2_a_panic_in_do_step_is_contained() {
+    assert_contained("FMI 2.0", &fmi2_outcome());
+}
+
+/// Without a panic the counter is an ordinary FMU: it counts, and its state round-trips
+/// (the layer gives a model with no FFI of its own the whole API).
+#[test]
+fn fmi2_the_counter_counts_and_its_state_round_trips() {
+    let fmu = Fmu::with(&Options::of(&COUNTER, "counter"));
+    fmu.init(0.0, None);
+    assert_eq!(fmu.set_real(VR_INCREMENT, 0.5), OK);
+    for k in 0..4 {
+        assert_eq!(fmu.do_step(k as f64 * 0.1, 0.1), OK, "{}", fmu.log.dump());
+    }
+    let bytes = fmu.state_bytes();
+    assert_eq!(fmu.do_step(0.4, 0.1), OK);
+    assert_eq!(
+        (fmu.real(VR_COUNT), fmu.get_integer(VR_STEPS)),
+        (2.5, (OK, 5))
+    );
+
+    let fresh = Fmu::with(&Options::of(&COUNTER, "fresh"));
+    fresh.init(0.0, None);
+    let mut state: FmuState = std::ptr::null_mut();
+    assert_eq!(
+        fresh.deserialize(&bytes, &mut state),
+        OK,
+        "{}",
+        fresh.log.dump()
+    );
+    assert_eq!(fresh.set_state(state), OK, "{}", fresh.log.dump());
+    assert_eq!(fresh.free_state(&mut state), OK);
+    assert_eq!(fresh.set_real(VR_INCREMENT, 0.5), OK);
+    assert_eq!(fresh.do_step(0.4, 0.1), OK, "{}", fresh.log.dump());
+    assert_eq!(
+        (fresh.real(VR_COUNT), fresh.get_integer(VR_STEPS)),
+        (2.5, (OK, 5))
+    );
+}
