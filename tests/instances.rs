@@ -192,8 +192,8 @@ fn instantiate_free_cycles_leave_the_heap_flat() {
     // each initialization parses the rule base (many small allocations of varied sizes), so
     // the bins keep settling for a while: after 1,500 cycles the heap still grows by a few
     // KiB per 1,000 cycles, less the longer it runs (a leak grows by the same amount every
-    // cycle; valgrind's leak check in scripts/valgrind.sh sees none). Measured 1–8 KiB; the
-    // bound fails a leak of 33 bytes per cycle.
+    // cycle; valgrind's leak check in scripts/valgrind.sh sees none). The bound fails a leak
+    // of 33 bytes per cycle.
     const WARM_UP: usize = 1500;
     const CYCLES: usize = 1000;
     const BOUND: usize = 32 * 1024;
