@@ -230,15 +230,7 @@ fn a_state_at_a_summed_time_deserializes() {
     assert_ne!(t, 0.8);
     let bytes = fmu.state_bytes();
     let other = Fmu::initialized("other", Some(10.0));
-    let mut state: FmuState = std::ptr::null_mut();
-    assert_eq!(
-        other.deserialize(&bytes, &mut state),
-        OK,
-        "{}",
-        other.log.dump()
-    );
-    assert_eq!(other.set_state(state), OK, "{}", other.log.dump());
-    assert_eq!(other.free_state(&mut state), OK);
+    other.restore_bytes(&bytes);
     assert_eq!(other.do_step(t, 0.1), OK, "{}", other.log.dump());
 }
 
@@ -252,15 +244,7 @@ fn a_state_taken_in_initialization_mode_after_a_getter_deserializes() {
     assert!(fmu.real(VR_K_SUN) > 0.0);
     let bytes = fmu.state_bytes();
     let other = Fmu::new("other");
-    let mut state: FmuState = std::ptr::null_mut();
-    assert_eq!(
-        other.deserialize(&bytes, &mut state),
-        OK,
-        "{}",
-        other.log.dump()
-    );
-    assert_eq!(other.set_state(state), OK, "{}", other.log.dump());
-    assert_eq!(other.free_state(&mut state), OK);
+    other.restore_bytes(&bytes);
     assert_eq!(other.exit_init(), OK, "{}", other.log.dump());
     assert_eq!(other.do_step(0.0, 0.1), OK, "{}", other.log.dump());
 }
@@ -457,15 +441,7 @@ fn serialized_state_in_every_mode_continues_in_another_instance() {
         // An instance with another history: the restore must replace all of it.
         let other = Fmu::initialized("other", None);
         run_all(&other, 0, 500, &shifted(1500));
-        let mut state: FmuState = std::ptr::null_mut();
-        assert_eq!(
-            other.deserialize(&bytes, &mut state),
-            OK,
-            "{}",
-            other.log.dump()
-        );
-        assert_eq!(other.set_state(state), OK, "{}", other.log.dump());
-        assert_eq!(other.free_state(&mut state), OK);
+        other.restore_bytes(&bytes);
         assert_resumes(
             &other,
             &expected,

@@ -155,15 +155,7 @@ fn fmi2_the_counter_counts_and_its_state_round_trips() {
 
     let fresh = Fmu::with(&Options::of(&COUNTER, "fresh"));
     fresh.init(0.0, None);
-    let mut state: FmuState = std::ptr::null_mut();
-    assert_eq!(
-        fresh.deserialize(&bytes, &mut state),
-        OK,
-        "{}",
-        fresh.log.dump()
-    );
-    assert_eq!(fresh.set_state(state), OK, "{}", fresh.log.dump());
-    assert_eq!(fresh.free_state(&mut state), OK);
+    fresh.restore_bytes(&bytes);
     assert_eq!(fresh.set_real(VR_INCREMENT, 0.5), OK);
     assert_eq!(fresh.do_step(0.4, 0.1), OK, "{}", fresh.log.dump());
     assert_eq!(

@@ -1195,6 +1195,19 @@ impl Fmu {
         assert_eq!(self.free_state(&mut state), OK, "{}", self.log.dump());
         bytes
     }
+    /// Deserializes `bytes` into a state, sets it and frees it (asserts fmi2OK each time).
+    #[track_caller]
+    pub fn restore_bytes(&self, bytes: &[u8]) {
+        let mut state: FmuState = std::ptr::null_mut();
+        assert_eq!(
+            self.deserialize(bytes, &mut state),
+            OK,
+            "{}",
+            self.log.dump()
+        );
+        assert_eq!(self.set_state(state), OK, "{}", self.log.dump());
+        assert_eq!(self.free_state(&mut state), OK, "{}", self.log.dump());
+    }
 }
 
 /// A fresh `resources/` folder holding `rule_base` as rulebase.json; returns its file URI.
