@@ -34,8 +34,9 @@ mkdir -p "$out"
 step "Building the tests and the shared library (release)"
 tests=(api_misuse fmu_state instances c_abi vehicle_fmus)
 cargo test --release --no-run --message-format=json-render-diagnostics "${tests[@]/#/--test=}" >"$out/cargo.json"
-# The libraries of RoadVehicle and Driver (the tests find them in the same profile).
-cargo build --release --quiet -p road_vehicle -p driver --lib
+# The libraries of RoadVehicle, Driver and the test model Counter (the tests find them in
+# the same profile).
+cargo build --release --quiet -p road_vehicle -p driver -p counter_fmu --lib
 # From cargo's messages: the test executables, the .so and the generated modelDescription.xml.
 "$PYTHON" - "$out/cargo.json" "$out" <<'EOF'
 import json, sys, pathlib
