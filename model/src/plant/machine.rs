@@ -164,5 +164,56 @@ pub fn loop_law(
 /// Odd, continuous and smooth (so RK4 keeps its order and the friction power
 /// τ·sat(ω)·ω is ≥ 0); |sat| → 1 for |ω| ≫ ω_ε.
 pub fn sat(omega: f64, band: f64) -> f64 {
-    (omega / band).tanh()
+    let x = omega / band;
+    // In f64, tanh(x) rounds to exactly ±1 once 2·e^(−2|x|) is below half an ulp of 1 (from
+    // |x| ≈ 19.06 on), and most steps run far outside the friction band: answering ±1 there
+    // skips libm's tanh and gives the same bits (pinned by a test). NaN falls through to tanh.
+    if x >= SAT_SATURATED {
+        1.0
+    } else if x <= -SAT_SATURATED {
+        -1.0
+    } else {
+        x.tanh()
+    }
+}
+
+/// |x| from which `tanh(x)` is exactly ±1 in f64, with a margin (the exact edge is ≈ 19.06).
+const SAT_SATURATED: f64 = 20.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The shortcut is exact: tanh is ±1 at and above the threshold, and sat equals
+    /// tanh(ω/ω_ε) bit for bit on both sides of it.
+    #[test]
+    fn sat_shortcut_is_bit_identical_to_tanh() {
+        let mut x = 19.0_f64;
+        let mut n = 0;
+        while x < 1e6 {
+            if x >= SAT_SATURATED {
+                assert_eq!(x.tanh().to_bits(), 1.0_f64.to_bits(), "tanh({x})");
+                assert_eq!((-x).tanh().to_bits(), (-1.0_f64).to_bits(), "tanh(-{x})");
+                n += 1;
+            }
+            x = x * 1.0001 + 1e-3;
+        }
+        assert!(n > 1000, "the sweep covers the saturated side");
+        assert_eq!(SAT_SATURATED.tanh(), 1.0);
+        // Both sides of the threshold, and around zero, for several bands.
+        for band in [1e-3, 0.1, 0.5, 1.0, 7.3] {
+            let mut u = -40.0_f64;
+            while u <= 40.0 {
+                for w in [u * band, f64::from_bits((u * band).to_bits() + 1)] {
+                    let want = (w / band).tanh();
+                    assert_eq!(sat(w, band).to_bits(), want.to_bits(), "sat({w}, {band})");
+                }
+                u += 0.0137;
+            }
+        }
+        for w in [0.0, -0.0, 1e-300, f64::INFINITY, f64::NEG_INFINITY] {
+            assert_eq!(sat(w, 0.5).to_bits(), (w / 0.5).tanh().to_bits(), "sat({w})");
+        }
+        assert!(sat(f64::NAN, 0.5).is_nan());
+    }
 }
