@@ -46,6 +46,16 @@ const BREAK: usize = 1;
 const LOCK: usize = 2;
 const UNLOCK: usize = 3;
 
+/// Shaft speeds below this are exactly 0 (rad/s): one revolution in 200,000 years, far below
+/// anything a drivetrain's sensors resolve (see docs/MODEL.md). `Plant::speed_floor` lowers it
+/// for parameters whose friction band or stick band come near it.
+const SPEED_FLOOR: f64 = 1e-12;
+/// The speed floor stays this far below `solver.friction_band` and `vehicle.stick_speed`.
+const FLOOR_MARGIN: f64 = 1e-6;
+/// Currents (and the speed loops' integrators, in A) below this are exactly 0 (A): a picoampere,
+/// below the leakage of any motor drive (see docs/MODEL.md).
+const CURRENT_FLOOR: f64 = 1e-12;
+
 /// Upper bound on transitions handled inside one step (guards against
 /// pathological ping-pong; never reached in practice).
 const MAX_EVENTS: usize = 8;
@@ -490,8 +500,54 @@ impl Plant {
         }
     }
 
-    /// End-of-substep bookkeeping: exact constraints, arming.
+    /// Shaft speeds below this are exactly 0 (rad/s): `SPEED_FLOOR`, or less when the friction
+    /// band or the stick band is narrow, so that the floor never acts where friction does.
+    fn speed_floor(&self) -> f64 {
+        let p = &self.params;
+        SPEED_FLOOR.min(FLOOR_MARGIN * p.friction_band.min(p.stick_speed))
+    }
+
+    /// Speeds below `speed_floor` and currents below `CURRENT_FLOOR` become exactly 0, their
+    /// kinetic and magnetic energy booked as loss. A coasting shaft decays exponentially and
+    /// never reaches 0 by itself: without the floor it ends in the subnormal numbers, where
+    /// every operation is slow and rounding is absolute.
+    fn floor_small(&mut self) {
+        let x = &self.x;
+        let speed_floor = self.speed_floor();
+        let tiny = |v: f64, floor: f64| v != 0.0 && v.abs() < floor;
+        if !(tiny(x[W2], speed_floor)
+            || tiny(x[W5], speed_floor)
+            || tiny(x[I2], CURRENT_FLOOR)
+            || tiny(x[I5], CURRENT_FLOOR)
+            || tiny(x[Z2], CURRENT_FLOOR)
+            || tiny(x[Z5], CURRENT_FLOOR))
+        {
+            return;
+        }
+        let stuck = self.modes.stuck;
+        let e0 = self.kinetic(&self.x, stuck) + self.magnetic(&self.x);
+        for (i, floor) in [
+            (W2, speed_floor),
+            (W5, speed_floor),
+            (I2, CURRENT_FLOOR),
+            (I5, CURRENT_FLOOR),
+            (Z2, CURRENT_FLOOR),
+            (Z5, CURRENT_FLOOR),
+        ] {
+            if self.x[i].abs() < floor {
+                self.x[i] = 0.0;
+            }
+        }
+        if stuck {
+            // The gear identity of a stuck wheel, which `finish` would restore anyway.
+            self.x[W5] = self.gear.k_idle * self.x[W2];
+        }
+        self.x[E_LOSS] += e0 - (self.kinetic(&self.x, stuck) + self.magnetic(&self.x));
+    }
+
+    /// End-of-substep bookkeeping: the floor, exact constraints, arming.
     fn finish(&mut self, cmd: &DriveCommand) {
+        self.floor_small();
         if self.modes.locked {
             self.x[W2] = 0.0;
         }
@@ -584,5 +640,96 @@ impl Plant {
             wheel_stuck: self.modes.stuck,
             clutch_locked: self.modes.locked,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plant::PlantParams;
+
+    fn drive(engine: bool, motor: bool, engine_ref: f64, motor_ref: f64) -> DriveCommand {
+        DriveCommand {
+            engine_enabled: engine,
+            motor_enabled: motor,
+            engine_speed_ref: engine_ref,
+            motor_speed_ref: motor_ref,
+            load_torque: 0.0,
+        }
+    }
+
+    /// Coasting with the engine failed (open engine drive) decays the speeds towards 0 for
+    /// ever (the wheel sticks, the unlocked engine shaft decays exponentially): the floor makes
+    /// them exactly 0 instead of subnormal, and energy still closes.
+    #[test]
+    fn a_long_coast_with_the_engine_failed_never_goes_subnormal() {
+        let mut p = Plant::new(&PlantParams::default()).expect("default parameters");
+        let h = p.params.solver_step;
+        let stored = |p: &Plant| p.kinetic(&p.x, p.modes.stuck) + p.magnetic(&p.x);
+        let e0 = stored(&p);
+        let mut worst: f64 = 0.0;
+        // Drive off, then the engine fails: once with the motor open too (free coast), once
+        // with the motor holding 0 rad/s; each long enough for every speed to die out.
+        let phases = [
+            (5.0, drive(true, true, 3.0, 4.0), false),
+            (30.0, drive(false, false, 0.0, 0.0), true),
+            (5.0, drive(true, true, 3.0, 4.0), false),
+            (30.0, drive(false, true, 0.0, 0.0), true),
+        ];
+        for (secs, cmd, coast) in phases {
+            let mut smallest = f64::INFINITY;
+            for _ in 0..(secs / h).round() as usize {
+                p.advance(&cmd, h);
+                for (i, v) in p.x.iter().enumerate() {
+                    assert!(!v.is_subnormal(), "x[{i}] = {v:e} ({})", STATE_NAMES[i]);
+                }
+                if p.x[W2] != 0.0 {
+                    smallest = smallest.min(p.x[W2].abs());
+                }
+                let e_in = p.x[E_ENG] + p.x[E_BAT];
+                let out = stored(&p) - e0 + p.x[E_LOSS] + p.x[E_LOAD];
+                worst = worst.max((e_in - out).abs() / p.x[E_THRU].max(1.0));
+                if p.modes.stuck {
+                    assert_eq!(p.x[W5], p.gear.k_idle * p.x[W2], "gear identity when stuck");
+                }
+            }
+            if coast {
+                assert!(p.modes.stuck && !p.modes.locked, "{:?}", p.modes);
+                // Approached 0 asymptotically (no lock event), then the floor ended it.
+                assert!(smallest < 1e-9, "ω2 decayed to {smallest:e}");
+                assert_eq!((p.x[W2], p.x[W5]), (0.0, 0.0), "exactly at rest: {:?}", p.x);
+            }
+        }
+        assert!(
+            worst < 1e-6,
+            "energy closes: worst residual {worst:e} of throughput"
+        );
+    }
+
+    /// The floor books what it drops as loss, to the last bit of the stored energy.
+    #[test]
+    fn the_floor_books_the_dropped_energy() {
+        let mut p = Plant::new(&PlantParams::default()).expect("default parameters");
+        p.modes.stuck = false;
+        p.modes.locked = false;
+        p.modes.engine_on = true;
+        p.x[W2] = 0.5 * p.speed_floor();
+        p.x[W5] = 3.0;
+        p.x[I2] = -0.5 * CURRENT_FLOOR;
+        let before = p.kinetic(&p.x, false) + p.magnetic(&p.x);
+        p.floor_small();
+        assert_eq!((p.x[W2], p.x[I2], p.x[W5]), (0.0, 0.0, 3.0));
+        let after = p.kinetic(&p.x, false) + p.magnetic(&p.x);
+        // The cross term of the carrier's kinetic energy changes too: booked exactly.
+        assert_eq!(p.x[E_LOSS], before - after);
+        assert!(
+            p.x[E_LOSS] != 0.0 && p.x[E_LOSS].abs() < 1e-9,
+            "{:e}",
+            p.x[E_LOSS]
+        );
+        // Nothing below the floor: nothing changes, to the bit.
+        let q = p.clone();
+        p.floor_small();
+        assert_eq!(p, q);
     }
 }

@@ -212,7 +212,11 @@ mod tests {
             }
         }
         for w in [0.0, -0.0, 1e-300, f64::INFINITY, f64::NEG_INFINITY] {
-            assert_eq!(sat(w, 0.5).to_bits(), (w / 0.5).tanh().to_bits(), "sat({w})");
+            assert_eq!(
+                sat(w, 0.5).to_bits(),
+                (w / 0.5).tanh().to_bits(),
+                "sat({w})"
+            );
         }
         assert!(sat(f64::NAN, 0.5).is_nan());
     }
