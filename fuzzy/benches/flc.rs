@@ -1,5 +1,5 @@
 //! FLC evaluation cost: the default rule base, both outputs, exact centroid, over one fixed set
-//! of 10,000 inputs. One criterion iteration evaluates the whole set; the per-evaluation time is
+//! of 10,000 inputs, by the precomputed max-min centroid and by the general algorithm. One criterion iteration evaluates the whole set; the per-evaluation time is
 //! the iteration time / 10,000 (criterion prints it as throughput).
 //!
 //! The set is read from `HT_FLC_INPUTS` (CSV with a header of input names, as for `flc-eval`) so
@@ -60,22 +60,28 @@ fn inputs(e: &fuzzy::Engine) -> Vec<f64> {
 }
 
 fn flc(c: &mut Criterion) {
-    let mut e = rulebase();
-    let xs = inputs(&e);
-    let n_in = e.input_count();
-    let mut y = vec![0.0; e.output_count()];
+    let xs = inputs(&rulebase());
     let mut g = c.benchmark_group("flc");
     g.throughput(Throughput::Elements(N as u64));
-    g.bench_function("default_centroid_10k", |b| {
-        b.iter(|| {
-            let mut acc = 0.0;
-            for x in xs.chunks_exact(n_in) {
-                e.evaluate(black_box(x), &mut y).expect("evaluates");
-                acc += y[0] + y[1];
-            }
-            black_box(acc)
-        })
-    });
+    // `default_centroid_10k`: as the FMU runs it (the precomputed max-min centroid);
+    // `general_10k`: the general piecewise algorithm on the same inputs, for comparison.
+    for (id, mut e) in [
+        ("default_centroid_10k", rulebase()),
+        ("general_10k", rulebase().general_algorithm()),
+    ] {
+        let n_in = e.input_count();
+        let mut y = vec![0.0; e.output_count()];
+        g.bench_function(id, |b| {
+            b.iter(|| {
+                let mut acc = 0.0;
+                for x in xs.chunks_exact(n_in) {
+                    e.evaluate(black_box(x), &mut y).expect("evaluates");
+                    acc += y[0] + y[1];
+                }
+                black_box(acc)
+            })
+        });
+    }
     g.finish();
 }
 

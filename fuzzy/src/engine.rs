@@ -80,6 +80,137 @@ struct Var {
     offset: usize,
 }
 
+/// What an exact max-min centroid needs of one output term, computed once from the rule base
+/// (see [`Chain`]). Widths of the rising edge ρ, the falling edge φ and half the plateau γ;
+/// `r` the middle of the plateau, about which the term's moment is taken.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ChainTerm {
+    r: f64,
+    rho: f64,
+    phi: f64,
+    gamma: f64,
+    /// Overlap with the next term, when their supports overlap: min(μ_j, μ_j+1) there is a
+    /// triangle of apex `x` and height `height`, `left`/`right` wide below its apex.
+    overlap: Option<Overlap>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Overlap {
+    x: f64,
+    height: f64,
+    left: f64,
+    right: f64,
+}
+
+/// An output whose terms lie inside its universe, in order, each overlapping at most its
+/// neighbours, and only falling edge on rising edge. Then the max-min aggregate is
+/// Σ_j min(w_j, μ_j) − Σ_j min(w_j, w_j+1, μ_j, μ_j+1): its area and moment are sums of
+/// clipped trapezoids and clipped overlap triangles, in closed form in the levels w, and an
+/// evaluation does only that arithmetic (no breakpoints, no sorting, no envelope).
+#[derive(Debug, Clone, PartialEq)]
+struct Chain {
+    terms: Vec<ChainTerm>,
+}
+
+/// Half of a term clipped at level `w` ∈ (0, 1], on the side of edge width `sigma`, with half
+/// plateau `gamma`, measured from the plateau's middle: (area, moment about the middle).
+/// Written so that the two halves of a symmetric term give equal values (the moment of a
+/// symmetric term is exactly 0, and one symmetric term gives exactly its middle).
+#[inline(always)]
+fn half_clipped(w: f64, sigma: f64, gamma: f64) -> (f64, f64) {
+    // Plateau at height w from 0 to e, then the edge from (e, w) down to (e + wσ, 0).
+    let ws = w * sigma;
+    let e = gamma + (sigma - ws);
+    let ramp = 0.5 * w * ws;
+    (
+        w * e + ramp,
+        0.5 * w * e * e + ramp * (e + ws * (1.0 / 3.0)),
+    )
+}
+
+impl Chain {
+    /// The chain of output `v`, when its terms form one (see [`Chain`]).
+    fn of(v: &Var) -> Option<Chain> {
+        let inside = |x: f64| x >= v.lo && x <= v.hi;
+        if !v.mfs.iter().all(|m| m.p.iter().all(|&x| inside(x))) {
+            return None;
+        }
+        let mut terms = Vec::with_capacity(v.mfs.len());
+        for (j, m) in v.mfs.iter().enumerate() {
+            let [a, b, c, d] = m.p;
+            // Only the next term may overlap this one, and not beyond its rising edge.
+            if v.mfs[j + 1..].iter().skip(1).any(|n| n.p[0] < d) {
+                return None;
+            }
+            let overlap = match v.mfs.get(j + 1) {
+                Some(n) if n.p[0] < d => {
+                    let [a2, b2, ..] = n.p;
+                    if c > a2 || d > b2 {
+                        return None;
+                    }
+                    // Falling edge (d − x)/φ meets rising edge (x − a2)/ρ2.
+                    let (phi, rho2) = (d - c, b2 - a2);
+                    let x = (d * rho2 + a2 * phi) / (rho2 + phi);
+                    Some(Overlap {
+                        x,
+                        height: (d - a2) / (rho2 + phi),
+                        left: x - a2,
+                        right: d - x,
+                    })
+                }
+                _ => None,
+            };
+            terms.push(ChainTerm {
+                r: 0.5 * (b + c),
+                rho: b - a,
+                phi: d - c,
+                gamma: 0.5 * (c - b),
+                overlap,
+            });
+        }
+        Some(Chain { terms })
+    }
+
+    /// Centroid of max_j min(`levels[j]`, μ_j); `None` when no level is > 0 or the area is 0.
+    #[inline]
+    fn centroid(&self, levels: &[f64]) -> Option<f64> {
+        let (mut area, mut moment) = (0.0, 0.0);
+        let mut active = 0usize;
+        let mut single = 0.0;
+        for (t, &w) in self.terms.iter().zip(levels) {
+            if w > 0.0 {
+                let w = w.min(1.0);
+                let (al, ml) = half_clipped(w, t.rho, t.gamma);
+                let (ar, mr) = half_clipped(w, t.phi, t.gamma);
+                let a = al + ar;
+                let m = mr - ml;
+                area += a;
+                moment += a * t.r + m;
+                active += 1;
+                single = t.r + m / a;
+            }
+        }
+        // Overlaps of neighbours that are both active.
+        for (j, t) in self.terms.iter().enumerate() {
+            if let Some(o) = &t.overlap {
+                let u = levels[j].min(levels[j + 1]);
+                if u > 0.0 {
+                    let u = (u / o.height).min(1.0);
+                    let (al, ml) = half_clipped(u, o.left, 0.0);
+                    let (ar, mr) = half_clipped(u, o.right, 0.0);
+                    let a = o.height * (al + ar);
+                    area -= a;
+                    moment -= a * o.x + o.height * (mr - ml);
+                }
+            }
+        }
+        if active == 0 || area.is_nan() || area <= 0.0 {
+            return None;
+        }
+        Some(if active == 1 { single } else { moment / area })
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Policy {
     Hold,
@@ -183,6 +314,9 @@ pub struct Engine {
     cons: Vec<(u32, u32)>,
     /// Sum aggregations: offset of each output's activation slots in `rule_acts`.
     act_off: Vec<u32>,
+    /// Per output, its [`Chain`] when the engine is min/max/centroid and the output's terms
+    /// form one (empty otherwise, or after [`Engine::general_algorithm`]).
+    chains: Vec<Option<Chain>>,
     s: Scratch,
 }
 
@@ -364,7 +498,15 @@ impl Engine {
             coef: Vec::with_capacity(coef_cap),
             areas: Vec::with_capacity(pieces_cap),
         };
+        let chains = if (rb.implication, rb.aggregation, rb.defuzzifier)
+            == (Implication::Min, Aggregation::Max, Defuzzifier::Centroid)
+        {
+            outputs.iter().map(Chain::of).collect()
+        } else {
+            Vec::new()
+        };
         Ok(Engine {
+            chains,
             implication: rb.implication,
             aggregation: rb.aggregation,
             defuzzifier: rb.defuzzifier,
@@ -453,6 +595,20 @@ impl Engine {
     pub fn defuzzifier(&self) -> Defuzzifier {
         self.defuzzifier
     }
+    /// Whether output `idx` is defuzzified by the precomputed max-min centroid (terms inside
+    /// the universe, in order, overlapping only their neighbours), rather than by the general
+    /// piecewise algorithm. Both are exact; they differ by rounding only.
+    pub fn precomputed_centroid(&self, idx: usize) -> bool {
+        matches!(self.chains.get(idx), Some(Some(_)))
+    }
+
+    /// The same engine, defuzzifying every output by the general piecewise algorithm (for
+    /// tests and benchmarks that compare the two).
+    pub fn general_algorithm(mut self) -> Engine {
+        self.chains.clear();
+        self
+    }
+
     /// Firing strengths (weight × antecedent) of every rule in the last
     /// evaluation (all 0 before the first one).
     pub fn firing_strengths(&self) -> &[f64] {
@@ -615,20 +771,25 @@ impl Engine {
         // 3. Aggregate and defuzzify each output.
         let mut mask = 0u64;
         for (oi, v) in self.outputs.iter().enumerate() {
-            s.acts.clear();
-            if max_agg {
-                for j in 0..v.mfs.len() {
-                    let l = s.levels[v.offset + j];
-                    if l > 0.0 {
-                        s.acts.push(((v.offset + j) as u32, l));
-                    }
-                }
+            let value = if let Some(Some(chain)) = self.chains.get(oi) {
+                let levels = &s.levels[v.offset..v.offset + v.mfs.len()];
+                chain.centroid(levels).map(|y| y.clamp(v.lo, v.hi))
             } else {
-                let k0 = self.act_off[oi] as usize;
-                let n = s.rule_act_len[oi] as usize;
-                s.acts.extend_from_slice(&s.rule_acts[k0..k0 + n]);
-            }
-            let value = defuzzify(s, v, self.implication, self.aggregation, self.defuzzifier);
+                s.acts.clear();
+                if max_agg {
+                    for j in 0..v.mfs.len() {
+                        let l = s.levels[v.offset + j];
+                        if l > 0.0 {
+                            s.acts.push(((v.offset + j) as u32, l));
+                        }
+                    }
+                } else {
+                    let k0 = self.act_off[oi] as usize;
+                    let n = s.rule_act_len[oi] as usize;
+                    s.acts.extend_from_slice(&s.rule_acts[k0..k0 + n]);
+                }
+                defuzzify(s, v, self.implication, self.aggregation, self.defuzzifier)
+            };
             let y = match value {
                 Some(y) => y,
                 None => {
