@@ -412,6 +412,18 @@ impl Plant {
         self.release(cmd);
     }
 
+    /// Whether [`Self::settle`] with `cmd` would change nothing: no drive to switch, and no
+    /// release due (the first round of [`Self::release`] would find none).
+    pub(crate) fn settled_for(&self, cmd: &DriveCommand) -> bool {
+        let m = &self.modes;
+        m.engine_on == cmd.engine_enabled
+            && m.motor_on == cmd.motor_enabled
+            && !(m.locked && self.a2_free(&self.x, m.stuck, cmd) > 0.0)
+            && !(m.stuck
+                && self.holding_torque(&self.x, m.locked, cmd).abs()
+                    > self.params.vehicle.static_torque)
+    }
+
     /// Releases (clutch unlock, wheel breakaway) the current state calls for.
     /// Only releases happen here, so this terminates after ≤ 2 changes.
     fn release(&mut self, cmd: &DriveCommand) {

@@ -406,10 +406,12 @@ impl Plant {
     /// Outputs at the current instant, as they are once `cmd` is applied
     /// (drive switching and any immediate release accounted for).
     pub fn outputs(&self, cmd: &DriveCommand) -> PlantOutputs {
-        let mut s = self.clone();
-        if cmd.check().is_ok() {
-            s.settle(cmd);
+        // Mostly `cmd` changes nothing (the plant advanced with it): then no copy to settle.
+        if cmd.check().is_err() || self.settled_for(cmd) {
+            return self.outputs_now(cmd);
         }
+        let mut s = self.clone();
+        s.settle(cmd);
         s.outputs_now(cmd)
     }
 }
