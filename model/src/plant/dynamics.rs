@@ -46,15 +46,15 @@ const BREAK: usize = 1;
 const LOCK: usize = 2;
 const UNLOCK: usize = 3;
 
-/// Shaft speeds below this are exactly 0 (rad/s): one revolution in 200,000 years, far below
-/// anything a drivetrain's sensors resolve (see docs/MODEL.md). `Plant::speed_floor` lowers it
-/// for parameters whose friction band or stick band come near it.
-const SPEED_FLOOR: f64 = 1e-12;
-/// The speed floor stays this far below `solver.friction_band` and `vehicle.stick_speed`.
-const FLOOR_MARGIN: f64 = 1e-6;
-/// Currents (and the speed loops' integrators, in A) below this are exactly 0 (A): a picoampere,
-/// below the leakage of any motor drive (see docs/MODEL.md).
-const CURRENT_FLOOR: f64 = 1e-12;
+/// Shaft speeds below this are exactly 0 (rad/s), and currents and loop integrators below
+/// [`CURRENT_FLOOR`] (A). Physically anything below 1e-12 is 0 already; the floor sits much
+/// lower so that it acts only on decays that would go on for ever (trajectories that only
+/// pass near 0 keep every bit), and far enough above the subnormals that squares and
+/// products with the parameters stay normal. Far below `solver.friction_band` (≥ 1e-12) and
+/// `vehicle.stick_speed` (≥ 1e-15), so it never acts where friction or sticking does.
+/// See docs/MODEL.md §5.1.
+const SPEED_FLOOR: f64 = 1e-30;
+const CURRENT_FLOOR: f64 = 1e-30;
 
 /// Upper bound on transitions handled inside one step (guards against
 /// pathological ping-pong; never reached in practice).
@@ -512,23 +512,15 @@ impl Plant {
         }
     }
 
-    /// Shaft speeds below this are exactly 0 (rad/s): `SPEED_FLOOR`, or less when the friction
-    /// band or the stick band is narrow, so that the floor never acts where friction does.
-    fn speed_floor(&self) -> f64 {
-        let p = &self.params;
-        SPEED_FLOOR.min(FLOOR_MARGIN * p.friction_band.min(p.stick_speed))
-    }
-
-    /// Speeds below `speed_floor` and currents below `CURRENT_FLOOR` become exactly 0, their
+    /// Speeds below `SPEED_FLOOR` and currents below `CURRENT_FLOOR` become exactly 0, their
     /// kinetic and magnetic energy booked as loss. A coasting shaft decays exponentially and
     /// never reaches 0 by itself: without the floor it ends in the subnormal numbers, where
     /// every operation is slow and rounding is absolute.
     fn floor_small(&mut self) {
         let x = &self.x;
-        let speed_floor = self.speed_floor();
         let tiny = |v: f64, floor: f64| v != 0.0 && v.abs() < floor;
-        if !(tiny(x[W2], speed_floor)
-            || tiny(x[W5], speed_floor)
+        if !(tiny(x[W2], SPEED_FLOOR)
+            || tiny(x[W5], SPEED_FLOOR)
             || tiny(x[I2], CURRENT_FLOOR)
             || tiny(x[I5], CURRENT_FLOOR)
             || tiny(x[Z2], CURRENT_FLOOR)
@@ -539,8 +531,8 @@ impl Plant {
         let stuck = self.modes.stuck;
         let e0 = self.kinetic(&self.x, stuck) + self.magnetic(&self.x);
         for (i, floor) in [
-            (W2, speed_floor),
-            (W5, speed_floor),
+            (W2, SPEED_FLOOR),
+            (W5, SPEED_FLOOR),
             (I2, CURRENT_FLOOR),
             (I5, CURRENT_FLOOR),
             (Z2, CURRENT_FLOOR),
@@ -684,9 +676,9 @@ mod tests {
         // with the motor holding 0 rad/s; each long enough for every speed to die out.
         let phases = [
             (5.0, drive(true, true, 3.0, 4.0), false),
-            (30.0, drive(false, false, 0.0, 0.0), true),
+            (60.0, drive(false, false, 0.0, 0.0), true),
             (5.0, drive(true, true, 3.0, 4.0), false),
-            (30.0, drive(false, true, 0.0, 0.0), true),
+            (60.0, drive(false, true, 0.0, 0.0), true),
         ];
         for (secs, cmd, coast) in phases {
             let mut smallest = f64::INFINITY;
@@ -708,7 +700,7 @@ mod tests {
             if coast {
                 assert!(p.modes.stuck && !p.modes.locked, "{:?}", p.modes);
                 // Approached 0 asymptotically (no lock event), then the floor ended it.
-                assert!(smallest < 1e-9, "ω2 decayed to {smallest:e}");
+                assert!(smallest < 1e-25, "ω2 decayed to {smallest:e}");
                 assert_eq!((p.x[W2], p.x[W5]), (0.0, 0.0), "exactly at rest: {:?}", p.x);
             }
         }
@@ -725,12 +717,12 @@ mod tests {
         p.modes.stuck = false;
         p.modes.locked = false;
         p.modes.engine_on = true;
-        p.x[W2] = 0.5 * p.speed_floor();
-        p.x[W5] = 3.0;
+        p.x[W2] = 0.5 * SPEED_FLOOR;
+        p.x[W5] = 4.0 * SPEED_FLOOR;
         p.x[I2] = -0.5 * CURRENT_FLOOR;
         let before = p.kinetic(&p.x, false) + p.magnetic(&p.x);
         p.floor_small();
-        assert_eq!((p.x[W2], p.x[I2], p.x[W5]), (0.0, 0.0, 3.0));
+        assert_eq!((p.x[W2], p.x[I2], p.x[W5]), (0.0, 0.0, 4.0 * SPEED_FLOOR));
         let after = p.kinetic(&p.x, false) + p.magnetic(&p.x);
         // The cross term of the carrier's kinetic energy changes too: booked exactly.
         assert_eq!(p.x[E_LOSS], before - after);
