@@ -43,6 +43,9 @@ def table(criterion, work):
     ranges = {v["name"]: tuple(v["range"]) for v in rb["outputs"]}
     n_flc = sum(1 for _ in open(work / "flc_inputs.csv")) - 1
     ours_flc = median_ns(criterion, "flc/default_centroid_10k") / n_flc
+    general_flc = median_ns(criterion, "flc/general_10k") / n_flc
+    ab = json.loads((work / "step_ab.json").read_text())
+    traj = json.loads((work / "trajectories.json").read_text())
     fl = {r: json.loads((work / f"fuzzylite_{r}.json").read_text()) for r in (100, 1000)}
     sk = json.loads((work / "skfuzzy.json").read_text())
     fm = json.loads((work / "fmpy.json").read_text())
@@ -64,6 +67,8 @@ def table(criterion, work):
     w("|---|---|---|---|---|---|")
     w(f"| 1 | FLC, default rule base, both outputs, exact centroid ({n_flc:,} inputs) | "
       f"{fmt_ns(ours_flc)} per evaluation | | | 0 (exact) |")
+    w(f"| 1 | the same by the general piecewise algorithm (`general_10k`) | | "
+      f"{fmt_ns(general_flc)} | {general_flc / ours_flc:.1f}× | 0 (exact) |")
     for r, label in ((100, "fuzzylite 6 Centroid, default resolution 100"),
                      (1000, "fuzzylite 6 Centroid, resolution 1000")):
         dev = max_dev(work / f"fuzzylite_{r}.csv", work / "flc_exact.csv", ranges)
@@ -78,6 +83,15 @@ def table(criterion, work):
       f"(real-time factor {1e6 / step:,.0f}) | | | |")
     w(f"| 2 | the same with SetReal of the 4 Real inputs at every step | {fmt_ns(step_set)} per step "
       f"(real-time factor {1e6 / step_set:,.0f}) | | | |")
+    w(f"| 2 | DoStep(1 ms) + GetReal(all Real outputs), this build against commit 7abee4e, both "
+      f"packed .so in one process, {ab['rounds']} rounds A B A B of {ab['steps_per_round']:,} steps "
+      f"(`benches/step_ab.rs`) | {fmt_ns(ab['a_ns'])} per step | 7abee4e: {fmt_ns(ab['b_ns'])} | "
+      f"{1 / ab['ratio']:.2f}× (ours / 7abee4e: {ab['ratio']:.2f}, median of the rounds' ratios) | |")
+    n_sc = len(traj["scenarios"])
+    same = sum(not r["differing"] for r in traj["scenarios"].values())
+    w(f"| 2 | trajectories against 7abee4e, every output at every communication point of the "
+      f"{n_sc} scenarios (`bench/compare_trajectories.py`) | {same} of {n_sc} bit-identical | | | "
+      f"largest difference {traj['worst_relative']:.1e} of the column's magnitude |")
     w(f"| 3 | 100 s drive at 1 ms, native C ABI (instantiate … free) | {native_s * 1e3:.1f} ms "
       f"(real-time factor {100 / native_s:,.0f}) | | | |")
     w(f"| 3 | same drive through fmpy `simulate_fmu` | {fm_ours:.2f} s (real-time factor "

@@ -4,9 +4,11 @@
 #   FLC (criterion) vs fuzzylite 6 (default resolution and 1000) vs scikit-fuzzy on the same
 #   10,000 inputs; DoStep+GetReal through the packed .so (criterion); the 100 s drive natively
 #   and through fmpy against a trivial FMU; scaling with communication step, internal step,
-#   controller period and number of instances.
+#   controller period and number of instances; the step of this build against the build of
+#   commit 7abee4e (built in a temporary git worktree, measured A B A B in one process) and
+#   the trajectories of both on every scenario.
 # Installs what it needs: Debian's fuzzylite packages (apt-get), the project's .venv.
-# Takes about 10 minutes. Run it on a quiet machine: timings are medians, not magic.
+# Takes about 15 minutes (the first run longer: it builds the old commit). Run it on a quiet machine: timings are medians, not magic.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -20,9 +22,31 @@ bash scripts/apt-install.sh fuzzylite libfuzzylite-dev g++
 bash scripts/venv.sh
 py="$root/.venv/bin/python"
 
+base_commit=7abee4e
+
 step "Pack the FMU"
 bash scripts/pack.sh
 cargo build --quiet --release -p fuzzy --bin flc-eval
+
+step "Build commit $base_commit (the baseline) in a temporary worktree"
+# Packed once and kept (target/bench/base.fmu, with the commit it was built from): a fresh
+# checkout rebuilds every workspace crate. BENCH_REBUILD_BASE=1 builds it again.
+base_dir="$work/base"
+base_rev="$(git rev-parse "$base_commit^{commit}")"
+if [ "${BENCH_REBUILD_BASE:-0}" = 1 ] || [ ! -f "$work/base.fmu" ] \
+  || [ "$(cat "$work/base.fmu.commit" 2>/dev/null)" != "$base_rev" ]; then
+  git worktree remove --force "$base_dir" 2>/dev/null || true
+  git worktree prune
+  git worktree add --detach "$base_dir" "$base_rev" >/dev/null
+  (cd "$base_dir" && CARGO_TARGET_DIR="$work/base-target" bash scripts/pack.sh)
+  base_fmu="$base_dir/target/fmu/HybridTransmission.fmu"
+  [ -f "$base_fmu" ] || base_fmu="$work/base-target/fmu/HybridTransmission.fmu"
+  cp "$base_fmu" "$work/base.fmu"
+  echo "$base_rev" > "$work/base.fmu.commit"
+  git worktree remove --force "$base_dir"
+else
+  echo "kept $work/base.fmu (built from $base_rev)"
+fi
 
 step "Machine"
 "$py" - "$work/machine.json" <<'PY'
@@ -59,6 +83,14 @@ HT_FLC_INPUTS="$work/flc_inputs.csv" cargo bench --quiet -p fuzzy --bench flc
 
 step "criterion: the packed FMU through its C ABI"
 cargo bench --quiet --bench fmu 2>&1 | tee "$work/bench_fmu.log"
+
+step "Step A B A B: this build against $base_commit"
+HT_AB_FMUS="$root/target/fmu/HybridTransmission.fmu:$work/base.fmu" HT_AB_OUT="$work/step_ab.json" \
+  cargo bench --quiet --bench step_ab
+
+step "Trajectories against $base_commit on every scenario"
+"$py" bench/compare_trajectories.py target/fmu/HybridTransmission.fmu "$work/base.fmu" "$work/trajectories.json" \
+  || echo "(trajectories differ beyond 1e-12 relative: see above)"
 
 step "fmpy: 100 s drive, ours vs a trivial FMU"
 "$py" bench/fmpy_bench.py target/fmu/HybridTransmission.fmu "$work/fmpy" "$work/fmpy.json"

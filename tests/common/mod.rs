@@ -187,7 +187,7 @@ macro_rules! api {
         }
 
         impl Api {
-            fn load(path: &Path) -> Api {
+            pub fn load(path: &Path) -> Api {
                 // SAFETY: loading our own cdylib; its initializers are Rust's and harmless.
                 let lib = unsafe { Library::new(path) }
                     .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));

@@ -338,7 +338,9 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
 
     // ------------------------------------------------------------------ variables
 
-    /// The variable `vr`, if it is of one of the types `accepts`.
+    /// The variable `vr`, if it is of one of the types `accepts`. The found case is inlined
+    /// into the Get/Set loops (it runs once per value); the failing one is out of line.
+    #[inline(always)]
     fn variable(
         &mut self,
         call: S::Call,
@@ -346,14 +348,30 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
         accepts: &[VarType],
         type_name: &str,
     ) -> Result<&'static VarDef, Status> {
+        match Self::description().lookup(vr) {
+            Some(v) if accepts.contains(&v.ty) => Ok(v),
+            _ => Err(self.bad_variable(call, vr, accepts, type_name)),
+        }
+    }
+
+    /// The failure of [`Self::variable`]: logged, with the status it returns.
+    #[cold]
+    #[inline(never)]
+    fn bad_variable(
+        &mut self,
+        call: S::Call,
+        vr: u32,
+        accepts: &[VarType],
+        type_name: &str,
+    ) -> Status {
         let function = S::function(call);
         match Self::description().lookup(vr) {
-            None => Err(self.fail(format_args!("{function}: unknown value reference {vr}"))),
-            Some(v) if !accepts.contains(&v.ty) => Err(self.fail(format_args!(
+            None => self.fail(format_args!("{function}: unknown value reference {vr}")),
+            // Called only when `v` is not of an accepted type.
+            Some(v) => self.fail(format_args!(
                 "{function}: value reference {vr} is {} of type {:?}, not {type_name}",
                 v.name, v.ty
-            ))),
-            Some(v) => Ok(v),
+            )),
         }
     }
 

@@ -71,6 +71,7 @@ pub struct Description {
 
 impl Description {
     /// The variable with value reference `vr`.
+    #[inline]
     pub fn lookup(&self, vr: u32) -> Option<&'static VarDef> {
         if self.vr_index.is_empty() {
             return self
