@@ -350,24 +350,18 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
     ) -> Result<&'static VarDef, Status> {
         match Self::description().lookup(vr) {
             Some(v) if accepts.contains(&v.ty) => Ok(v),
-            _ => Err(self.bad_variable(call, vr, accepts, type_name)),
+            _ => Err(self.bad_variable(call, vr, type_name)),
         }
     }
 
     /// The failure of [`Self::variable`]: logged, with the status it returns.
     #[cold]
     #[inline(never)]
-    fn bad_variable(
-        &mut self,
-        call: S::Call,
-        vr: u32,
-        accepts: &[VarType],
-        type_name: &str,
-    ) -> Status {
+    fn bad_variable(&mut self, call: S::Call, vr: u32, type_name: &str) -> Status {
         let function = S::function(call);
         match Self::description().lookup(vr) {
             None => self.fail(format_args!("{function}: unknown value reference {vr}")),
-            // Called only when `v` is not of an accepted type.
+            // Found, so not of an accepted type.
             Some(v) => self.fail(format_args!(
                 "{function}: value reference {vr} is {} of type {:?}, not {type_name}",
                 v.name, v.ty
