@@ -45,6 +45,7 @@ def table(criterion, work):
     ours_flc = median_ns(criterion, "flc/default_centroid_10k") / n_flc
     general_flc = median_ns(criterion, "flc/general_10k") / n_flc
     ab = json.loads((work / "step_ab.json").read_text())
+    ab3 = json.loads((work / "step_fmi3.json").read_text())
     traj = json.loads((work / "trajectories.json").read_text())
     fl = {r: json.loads((work / f"fuzzylite_{r}.json").read_text()) for r in (100, 1000)}
     sk = json.loads((work / "skfuzzy.json").read_text())
@@ -87,6 +88,10 @@ def table(criterion, work):
       f"packed .so in one process, {ab['rounds']} rounds A B A B of {ab['steps_per_round']:,} steps "
       f"(`benches/step_ab.rs`) | {fmt_ns(ab['a_ns'])} per step | 7abee4e: {fmt_ns(ab['b_ns'])} | "
       f"{1 / ab['ratio']:.2f}× (ours / 7abee4e: {ab['ratio']:.2f}, median of the rounds' ratios) | |")
+    w(f"| 5 | the same step through the FMI 3.0 front-end (fmi3DoStep + fmi3GetFloat64) against "
+      f"FMI 2.0, one build, both archives' .so in one process, {ab3['rounds']} rounds A B A B "
+      f"(`benches/step_ab.rs`) | FMI 3.0: {fmt_ns(ab3['a_ns'])} per step | FMI 2.0: {fmt_ns(ab3['b_ns'])} | "
+      f"FMI 3.0 / FMI 2.0: {ab3['ratio']:.3f} (median of the rounds' ratios) | |")
     n_sc = len(traj["scenarios"])
     same = sum(not r["differing"] for r in traj["scenarios"].values())
     w(f"| 2 | trajectories against 7abee4e, every output at every communication point of the "

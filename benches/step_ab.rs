@@ -3,6 +3,10 @@
 //! as `step/1ms` of benches/fmu.rs), through the packed `.so` of each FMU, loaded with `dlopen`
 //! and instantiated with the GUID of its own modelDescription.xml.
 //!
+//! An FMU whose modelDescription says FMI 3.0 is driven through its `fmi3*` functions instead
+//! (`fmi3DoStep`, `fmi3GetFloat64`, `fmi3SetFloat64`/`fmi3SetBoolean`), so the same program
+//! compares the FMI 3.0 front-end with the FMI 2.0 one (`scripts/bench.sh` does both).
+//!
 //! `HT_AB_FMUS=new.fmu:old.fmu` names the two FMUs; each runs one instance on its own running
 //! drive, and rounds alternate A B A B (each round a timed batch of steps per FMU), so that
 //! both see the same machine load. Prints per FMU the median time per step over the rounds and
@@ -13,6 +17,11 @@
 mod common;
 
 use common::{percent_encode_path, record_logger, Api, CallbackFunctions, Vr, CO_SIMULATION, OK};
+use fmu_fmi3::abi::{
+    fmi3DoStepFn, fmi3EnterInitializationModeFn, fmi3ExitInitializationModeFn, fmi3False,
+    fmi3FreeInstanceFn, fmi3GetFloat64Fn, fmi3InstantiateCoSimulationFn, fmi3SetBooleanFn,
+    fmi3SetFloat64Fn, fmi3True,
+};
 use std::ffi::{c_int, CString};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -23,7 +32,7 @@ const STEPS_PER_ROUND: usize = 50_000;
 
 /// One unpacked FMU: its library, GUID, Real outputs and input value references by name.
 struct Unpacked {
-    api: Api,
+    api: Library,
     guid: String,
     resources: String,
     outputs: Vec<Vr>,
@@ -39,23 +48,33 @@ fn unpack(fmu: &Path, dir: &Path) -> Unpacked {
     let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).expect("XML");
     let doc = roxmltree::Document::parse(&xml).expect("well-formed XML");
     let root = doc.root_element();
-    let guid = root.attribute("guid").expect("guid").to_string();
+    let fmi3 = root.attribute("fmiVersion") == Some("3.0");
+    let guid = root
+        .attribute(if fmi3 { "instantiationToken" } else { "guid" })
+        .expect("guid / instantiationToken")
+        .to_string();
     let id = root
         .children()
         .find(|n| n.has_tag_name("CoSimulation"))
         .and_then(|n| n.attribute("modelIdentifier"))
         .expect("CoSimulation modelIdentifier");
     let (mut outputs, mut inputs) = (Vec::new(), Vec::new());
-    for v in root
-        .descendants()
-        .filter(|n| n.has_tag_name("ScalarVariable"))
-    {
+    let variables = root
+        .children()
+        .find(|n| n.has_tag_name("ModelVariables"))
+        .expect("ModelVariables");
+    for v in variables.children().filter(|n| n.is_element()) {
         let vr: Vr = v
             .attribute("valueReference")
             .expect("vr")
             .parse()
             .expect("vr");
-        let ty = v.first_element_child().map(|c| c.tag_name().name());
+        // FMI 2.0: <ScalarVariable><Real/>; FMI 3.0: <Float64/>, <Boolean/>, ...
+        let ty = match v.tag_name().name() {
+            "ScalarVariable" => v.first_element_child().map(|c| c.tag_name().name()),
+            "Float64" => Some("Real"),
+            other => Some(other),
+        };
         match v.attribute("causality") {
             Some("output") if ty == Some("Real") => outputs.push(vr),
             Some("input") => inputs.push((
@@ -66,12 +85,66 @@ fn unpack(fmu: &Path, dir: &Path) -> Unpacked {
             _ => {}
         }
     }
+    let platform = if fmi3 { "x86_64-linux" } else { "linux64" };
+    let library = dir.join(format!("binaries/{platform}/{id}.so"));
     Unpacked {
-        api: Api::load(&dir.join(format!("binaries/linux64/{id}.so"))),
+        api: if fmi3 {
+            Library::Fmi3(Fmi3::load(&library))
+        } else {
+            Library::Fmi2(Api::load(&library))
+        },
         guid,
-        resources: format!("file://{}", percent_encode_path(&dir.join("resources"))),
+        resources: if fmi3 {
+            format!("{}/", dir.join("resources").display())
+        } else {
+            format!("file://{}", percent_encode_path(&dir.join("resources")))
+        },
         outputs,
         inputs,
+    }
+}
+
+/// A loaded FMU library, by the FMI version its archive declares.
+enum Library {
+    Fmi2(Api),
+    Fmi3(Fmi3),
+}
+
+/// The `fmi3*` functions the step needs.
+struct Fmi3 {
+    _lib: libloading::Library,
+    instantiate: fmi3InstantiateCoSimulationFn,
+    enter_initialization_mode: fmi3EnterInitializationModeFn,
+    exit_initialization_mode: fmi3ExitInitializationModeFn,
+    set_float64: fmi3SetFloat64Fn,
+    set_boolean: fmi3SetBooleanFn,
+    get_float64: fmi3GetFloat64Fn,
+    do_step: fmi3DoStepFn,
+    free_instance: fmi3FreeInstanceFn,
+}
+
+impl Fmi3 {
+    fn load(path: &Path) -> Fmi3 {
+        // SAFETY: loading our own cdylib; its initializers are Rust's and harmless.
+        let lib = unsafe { libloading::Library::new(path) }
+            .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
+        macro_rules! sym {
+            ($name:literal) => {
+                // SAFETY: export_fmi3! gives each fmi3 function the type of fmu_fmi3::abi.
+                *unsafe { lib.get($name.as_bytes()) }.expect($name)
+            };
+        }
+        Fmi3 {
+            instantiate: sym!("fmi3InstantiateCoSimulation"),
+            enter_initialization_mode: sym!("fmi3EnterInitializationMode"),
+            exit_initialization_mode: sym!("fmi3ExitInitializationMode"),
+            set_float64: sym!("fmi3SetFloat64"),
+            set_boolean: sym!("fmi3SetBoolean"),
+            get_float64: sym!("fmi3GetFloat64"),
+            do_step: sym!("fmi3DoStep"),
+            free_instance: sym!("fmi3FreeInstance"),
+            _lib: lib,
+        }
     }
 }
 
@@ -118,7 +191,8 @@ struct Run<'a> {
     c: common::Component,
     real: (Vec<Vr>, Vec<usize>),
     boolean: (Vec<Vr>, Vec<usize>),
-    values: (Vec<f64>, Vec<c_int>),
+    /// Real inputs, FMI 2.0 Booleans, FMI 3.0 Booleans.
+    values: (Vec<f64>, Vec<c_int>, Vec<u8>),
     y: Vec<f64>,
     ms: usize,
     _callbacks: Box<CallbackFunctions>,
@@ -136,26 +210,50 @@ impl<'a> Run<'a> {
         let name = CString::new("ab").unwrap();
         let guid = CString::new(fmu.guid.as_str()).unwrap();
         let res = CString::new(fmu.resources.as_str()).unwrap();
-        let api = &fmu.api;
-        // SAFETY: valid strings and callbacks (boxed, kept alive by the run) for the call.
-        let c = unsafe {
-            (api.instantiate)(
-                name.as_ptr(),
-                CO_SIMULATION,
-                guid.as_ptr(),
-                res.as_ptr(),
-                &*callbacks,
-                0,
-                0,
-            )
+        let c = match &fmu.api {
+            // SAFETY: valid strings and callbacks (boxed, kept alive by the run) for the call;
+            // then a live component.
+            Library::Fmi2(api) => unsafe {
+                let c = (api.instantiate)(
+                    name.as_ptr(),
+                    CO_SIMULATION,
+                    guid.as_ptr(),
+                    res.as_ptr(),
+                    &*callbacks,
+                    0,
+                    0,
+                );
+                assert!(!c.is_null(), "fmi2Instantiate of {}", fmu.guid);
+                assert_eq!((api.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), OK);
+                assert_eq!((api.enter_initialization_mode)(c), OK);
+                assert_eq!((api.exit_initialization_mode)(c), OK);
+                c
+            },
+            // SAFETY: valid strings, no callbacks; then a live instance.
+            Library::Fmi3(api) => unsafe {
+                let c = (api.instantiate)(
+                    name.as_ptr(),
+                    guid.as_ptr(),
+                    res.as_ptr(),
+                    fmi3False,
+                    fmi3False,
+                    fmi3False,
+                    fmi3False,
+                    std::ptr::null(),
+                    0,
+                    std::ptr::null_mut(),
+                    None,
+                    None,
+                );
+                assert!(!c.is_null(), "fmi3InstantiateCoSimulation of {}", fmu.guid);
+                assert_eq!(
+                    (api.enter_initialization_mode)(c, fmi3False, 0.0, 0.0, fmi3False, 0.0),
+                    OK
+                );
+                assert_eq!((api.exit_initialization_mode)(c), OK);
+                c
+            },
         };
-        assert!(!c.is_null(), "fmi2Instantiate of {}", fmu.guid);
-        // SAFETY: live component.
-        unsafe {
-            assert_eq!((api.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), OK);
-            assert_eq!((api.enter_initialization_mode)(c), OK);
-            assert_eq!((api.exit_initialization_mode)(c), OK);
-        }
         let (mut real, mut boolean) = ((vec![], vec![]), (vec![], vec![]));
         for (name, vr, is_bool) in &fmu.inputs {
             let col = d
@@ -168,7 +266,11 @@ impl<'a> Run<'a> {
             side.1.push(col);
         }
         Run {
-            values: (vec![0.0; real.0.len()], vec![0; boolean.0.len()]),
+            values: (
+                vec![0.0; real.0.len()],
+                vec![0; boolean.0.len()],
+                vec![0; boolean.0.len()],
+            ),
             real,
             boolean,
             y: vec![0.0; fmu.outputs.len()],
@@ -182,7 +284,10 @@ impl<'a> Run<'a> {
     #[inline]
     fn step(&mut self, d: &Drive) {
         let k = self.ms % DRIVE_MS;
-        let api = &self.fmu.api;
+        let api = match &self.fmu.api {
+            Library::Fmi2(api) => api,
+            Library::Fmi3(api) => return self.step3(api, d),
+        };
         let (row, changed) = (&d.rows[k], k == 0 || d.rows[k] != d.rows[k - 1]);
         // SAFETY: live component; every array has the length passed with it.
         unsafe {
@@ -219,10 +324,59 @@ impl<'a> Run<'a> {
     }
 }
 
+impl Run<'_> {
+    /// [`Run::step`] through the FMI 3.0 functions: the same calls, FMI 3.0's signatures.
+    #[inline]
+    fn step3(&mut self, api: &Fmi3, d: &Drive) {
+        let k = self.ms % DRIVE_MS;
+        let (row, changed) = (&d.rows[k], k == 0 || d.rows[k] != d.rows[k - 1]);
+        let (mut event, mut terminate, mut early, mut last) = (0u8, 0u8, 0u8, 0.0f64);
+        // SAFETY: live instance; every array has the length passed with it.
+        unsafe {
+            if changed {
+                for (v, &col) in self.values.0.iter_mut().zip(&self.real.1) {
+                    *v = row[col];
+                }
+                for (v, &col) in self.values.2.iter_mut().zip(&self.boolean.1) {
+                    *v = u8::from(row[col] != 0.0);
+                }
+                let (nb, nr) = (self.boolean.0.len(), self.real.0.len());
+                (api.set_boolean)(
+                    self.c,
+                    self.boolean.0.as_ptr(),
+                    nb,
+                    self.values.2.as_ptr(),
+                    nb,
+                );
+                (api.set_float64)(self.c, self.real.0.as_ptr(), nr, self.values.0.as_ptr(), nr);
+            }
+            let s = (api.do_step)(
+                self.c,
+                self.ms as f64 * 1e-3,
+                1e-3,
+                fmi3True,
+                &mut event,
+                &mut terminate,
+                &mut early,
+                &mut last,
+            );
+            debug_assert_eq!(s, OK);
+            let n = self.fmu.outputs.len();
+            (api.get_float64)(self.c, self.fmu.outputs.as_ptr(), n, self.y.as_mut_ptr(), n);
+        }
+        self.ms += 1;
+    }
+}
+
 impl Drop for Run<'_> {
     fn drop(&mut self) {
         // SAFETY: live component, freed once.
-        unsafe { (self.fmu.api.free_instance)(self.c) }
+        unsafe {
+            match &self.fmu.api {
+                Library::Fmi2(api) => (api.free_instance)(self.c),
+                Library::Fmi3(api) => (api.free_instance)(self.c),
+            }
+        }
     }
 }
 

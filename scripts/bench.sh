@@ -88,6 +88,10 @@ step "Step A B A B: this build against $base_commit"
 HT_AB_FMUS="$root/target/fmu/HybridTransmission.fmu:$work/base.fmu" HT_AB_OUT="$work/step_ab.json" \
   cargo bench --quiet --bench step_ab
 
+step "Step A B A B: the FMI 3.0 front-end against the FMI 2.0 one (the same build)"
+HT_AB_FMUS="$root/target/fmu/fmi3/HybridTransmission.fmu:$root/target/fmu/HybridTransmission.fmu" \
+  HT_AB_OUT="$work/step_fmi3.json" cargo bench --quiet --bench step_ab
+
 step "Trajectories against $base_commit on every scenario"
 "$py" bench/compare_trajectories.py target/fmu/HybridTransmission.fmu "$work/base.fmu" "$work/trajectories.json" \
   || echo "(trajectories differ beyond 1e-12 relative: see above)"
