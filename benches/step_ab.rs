@@ -91,7 +91,7 @@ fn unpack(fmu: &Path, dir: &Path) -> Unpacked {
         api: if fmi3 {
             Library::Fmi3(Fmi3::load(&library))
         } else {
-            Library::Fmi2(Api::load(&library))
+            Library::Fmi2(Box::new(Api::load(&library)))
         },
         guid,
         resources: if fmi3 {
@@ -106,7 +106,7 @@ fn unpack(fmu: &Path, dir: &Path) -> Unpacked {
 
 /// A loaded FMU library, by the FMI version its archive declares.
 enum Library {
-    Fmi2(Api),
+    Fmi2(Box<Api>),
     Fmi3(Fmi3),
 }
 
