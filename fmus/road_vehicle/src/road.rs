@@ -196,6 +196,27 @@ pub struct RoadOutputs {
     pub road_work: f64,
 }
 
+impl RoadOutputs {
+    /// Every output, for checks that treat them alike.
+    fn values(&self) -> [f64; 13] {
+        [
+            self.load_torque,
+            self.speed,
+            self.position,
+            self.grade,
+            self.elevation,
+            self.grade_power,
+            self.rolling_power,
+            self.aero_power,
+            self.road_power,
+            self.grade_work,
+            self.rolling_work,
+            self.aero_work,
+            self.road_work,
+        ]
+    }
+}
+
 /// The road at one input sample.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 struct Sample {
@@ -280,6 +301,7 @@ impl Road {
         params.validate()?;
         profile.check(&PROFILE).map_err(RoadError::Profile)?;
         let last = sample(params, &profile, inputs)?;
+        checked_outputs(params, &last, &Work::default(), inputs)?;
         Ok(Road {
             params: *params,
             start_elevation: last.elevation,
@@ -309,36 +331,53 @@ impl Road {
             rolling: self.work.rolling + 0.5 * (old.rolling_force + new.rolling_force) * ds,
             aero: self.work.aero + 0.5 * (old.aero_force + new.aero_force) * ds,
         };
-        if !(work.rolling.is_finite() && work.aero.is_finite()) {
-            return Err(RoadError::NotFinite {
-                wheel_speed: inputs.wheel_speed,
-                wheel_angle: inputs.wheel_angle,
-            });
-        }
+        checked_outputs(p, &new, &work, inputs)?;
         self.work = work;
         self.last = new;
         Ok(())
     }
 
     pub fn outputs(&self) -> RoadOutputs {
-        let s = &self.last;
-        let w = &self.work;
-        let force = s.grade_force + s.rolling_force + s.aero_force;
-        RoadOutputs {
-            load_torque: self.params.wheel_radius * force,
-            speed: s.speed,
-            position: s.position,
-            grade: s.grade,
-            elevation: s.elevation,
-            grade_power: s.grade_force * s.speed,
-            rolling_power: s.rolling_force * s.speed,
-            aero_power: s.aero_force * s.speed,
-            road_power: force * s.speed,
-            grade_work: w.grade,
-            rolling_work: w.rolling,
-            aero_work: w.aero,
-            road_work: w.grade + w.rolling + w.aero,
-        }
+        outputs_of(&self.params, &self.last, &self.work)
+    }
+}
+
+/// The outputs of a sample and the work so far, refused unless every one is finite: finite
+/// forces may still overflow in a power (force times a huge speed) or a sum of works, so
+/// the check is on what is reported.
+fn checked_outputs(
+    p: &RoadParams,
+    s: &Sample,
+    w: &Work,
+    inputs: &RoadInputs,
+) -> Result<RoadOutputs, RoadError> {
+    let out = outputs_of(p, s, w);
+    if out.values().iter().all(|x| x.is_finite()) {
+        Ok(out)
+    } else {
+        Err(RoadError::NotFinite {
+            wheel_speed: inputs.wheel_speed,
+            wheel_angle: inputs.wheel_angle,
+        })
+    }
+}
+
+fn outputs_of(p: &RoadParams, s: &Sample, w: &Work) -> RoadOutputs {
+    let force = s.grade_force + s.rolling_force + s.aero_force;
+    RoadOutputs {
+        load_torque: p.wheel_radius * force,
+        speed: s.speed,
+        position: s.position,
+        grade: s.grade,
+        elevation: s.elevation,
+        grade_power: s.grade_force * s.speed,
+        rolling_power: s.rolling_force * s.speed,
+        aero_power: s.aero_force * s.speed,
+        road_power: force * s.speed,
+        grade_work: w.grade,
+        rolling_work: w.rolling,
+        aero_work: w.aero,
+        road_work: w.grade + w.rolling + w.aero,
     }
 }
 
@@ -391,6 +430,25 @@ mod tests {
         })
         .unwrap();
         road.outputs()
+    }
+
+    /// Found by fuzzing a deserialized state: a speed whose aerodynamic force is finite but
+    /// whose aerodynamic power (force times speed) overflows is refused, the road unchanged.
+    #[test]
+    fn a_power_that_overflows_is_refused_and_the_road_is_unchanged() {
+        let mut road = Road::new(&RoadParams::default(), hill(), &RoadInputs::default()).unwrap();
+        let before = road.outputs();
+        let r = road.params().wheel_radius;
+        let huge = RoadInputs {
+            wheel_speed: 1e154 / r,
+            wheel_angle: 0.0,
+        };
+        let s = sample(road.params(), road.profile(), &huge).unwrap();
+        assert!(s.aero_force.is_finite(), "the force alone is finite");
+        let e = road.sample(&huge).unwrap_err();
+        assert!(matches!(e, RoadError::NotFinite { .. }), "{e}");
+        assert_eq!(road.outputs(), before);
+        assert!(Road::new(&RoadParams::default(), hill(), &huge).is_err());
     }
 
     #[test]
