@@ -77,45 +77,6 @@ pub struct HybridTransmissionData {
     pub system: Option<SystemData>,
 }
 
-/// The outputs before initialization: at rest, wheel stuck, clutch locked, drives open.
-fn initial_outputs() -> Outputs {
-    Outputs {
-        engine_speed: 0.0,
-        motor_speed: 0.0,
-        wheel_speed: 0.0,
-        wheel_angle: 0.0,
-        engine_voltage: 0.0,
-        motor_voltage: 0.0,
-        engine_current: 0.0,
-        motor_current: 0.0,
-        engine_torque: 0.0,
-        motor_torque: 0.0,
-        wheel_torque: 0.0,
-        battery_power: 0.0,
-        battery_energy: 0.0,
-        engine_power: 0.0,
-        engine_energy: 0.0,
-        driving_condition: model::DrivingCondition::Off,
-        speed_target: 0.0,
-        stored_energy: 0.0,
-        loss_energy: 0.0,
-        load_energy: 0.0,
-        wheel_stuck: true,
-        clutch_locked: true,
-        engine_enabled: false,
-        motor_enabled: false,
-        reverse_engaged: false,
-        engine_speed_ref: 0.0,
-        motor_speed_ref: 0.0,
-        flc_accelerator: 0.0,
-        flc_accelerator_rate: 0.0,
-        flc_brake: 0.0,
-        flc_brake_rate: 0.0,
-        flc_acceleration: 0.0,
-        flc_deceleration: 0.0,
-    }
-}
-
 /// Where `controller.rulebase` points: a `file:` URI, an absolute path, or a path inside the
 /// FMU's resources folder.
 pub fn rule_base_path(value: &str, resources: &Path) -> Result<PathBuf, ModelError> {
@@ -246,7 +207,7 @@ impl HybridTransmission {
 
     /// Calculated parameters and outputs as instantiated: no model was ever built.
     fn never_built(&self) -> bool {
-        self.calculated.unknown() && self.outputs == initial_outputs()
+        self.calculated.unknown() && self.outputs == Outputs::at_rest()
     }
 
     fn check_never_built(&self) -> Result<(), String> {
@@ -334,7 +295,7 @@ impl Model for HybridTransmission {
             rulebase: String::new(),
             inputs: Inputs::default(),
             calculated: Calculated::UNKNOWN,
-            outputs: initial_outputs(),
+            outputs: Outputs::at_rest(),
             system: None,
         })
     }

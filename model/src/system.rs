@@ -96,7 +96,7 @@ impl From<ControllerError> for ModelError {
 }
 
 /// The model's outputs at the current instant.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Outputs {
     pub engine_speed: f64,
     pub motor_speed: f64,
@@ -131,6 +131,18 @@ pub struct Outputs {
     pub flc_brake_rate: f64,
     pub flc_acceleration: f64,
     pub flc_deceleration: f64,
+}
+
+impl Outputs {
+    /// Before the model runs: at rest, the wheel stuck and the clutch locked (a standing
+    /// vehicle), both drives open, everything else 0.
+    pub fn at_rest() -> Outputs {
+        Outputs {
+            wheel_stuck: true,
+            clutch_locked: true,
+            ..Outputs::default()
+        }
+    }
 }
 
 /// The state document: the serialized form of a [`System`], plain data that anything can

@@ -201,8 +201,9 @@ impl Default for Inputs {
 }
 
 /// The driving conditions (paper §2.2), with the FMI enumeration's values.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum DrivingCondition {
+    #[default]
     Off = 1,
     Idling = 2,
     Accelerating = 3,
