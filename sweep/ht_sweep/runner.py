@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import logging
 import math
+import signal
 import sys
+import threading
 import uuid
 from pathlib import Path
 from typing import Iterator, Optional, Tuple
@@ -89,6 +91,35 @@ class OnDask:
             yield self.futures.pop(future), outcome
 
 
+class CtrlC:
+    """Ctrl-C for the length of a sweep: SIGINT raises KeyboardInterrupt as usual and also sets a
+    flag that the loop checks after every case, because a KeyboardInterrupt raised while
+    dask.distributed waits inside its own synchronisation can be swallowed there (seen once:
+    the sweep ran on to the end and exited 0). Only in the main thread (signals go there)."""
+
+    def __init__(self):
+        self.pressed = threading.Event()
+        self.previous = None
+
+    def _handler(self, signum, frame):
+        self.pressed.set()
+        raise KeyboardInterrupt
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            self.previous = signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    def __exit__(self, *exc):
+        if self.previous is not None:
+            signal.signal(signal.SIGINT, self.previous)
+        return False
+
+    def check(self) -> None:
+        if self.pressed.is_set():
+            raise KeyboardInterrupt
+
+
 def run(sweep, out, executor, retry_failed: bool = False, progress: bool = True, log=sys.stdout) -> Results:
     """Runs the cases of ``sweep`` missing from ``out``/results.parquet (and, with
     ``retry_failed``, the failed ones again). Raises KeyboardInterrupt after flushing. The
@@ -105,7 +136,7 @@ def run(sweep, out, executor, retry_failed: bool = False, progress: bool = True,
     if not todo:
         results.flush()
         return results
-    with executor:
+    with CtrlC() as ctrl_c, executor:
         print(f"ht-sweep: running {executor.description}", file=log, flush=True)
         with tqdm(total=len(todo), unit="case", disable=None if progress else True, file=sys.stderr) as bar:
             failures = 0
@@ -117,6 +148,8 @@ def run(sweep, out, executor, retry_failed: bool = False, progress: bool = True,
                     failures += outcome["status"] == "failed"
                     bar.update()
                     bar.set_postfix(failed=failures, refresh=False)
+                    ctrl_c.check()
+                ctrl_c.check()
             finally:
                 results.flush()
     return results

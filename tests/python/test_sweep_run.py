@@ -166,7 +166,9 @@ def test_interrupted_sweep_resumes_to_the_uninterrupted_result(sixteen, serial, 
     """SIGINT (Ctrl-C) part-way: exit 130, a readable file holding only finished cases; the same
     command again runs only the missing cases and ends with the uninterrupted run's file."""
     out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "ht_sweep", str(sixteen), "--out", str(out), "--workers", "2"],
+    # One worker: the cases finish one after the other, so the interrupt lands part-way even
+    # where a case takes a fraction of a second (with two, Dask may hand back the rest at once).
+    proc = subprocess.Popen([sys.executable, "-m", "ht_sweep", str(sixteen), "--out", str(out), "--workers", "1"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 120
     while not ((out / "results.parquet").exists() and table(out).num_rows >= 1):
