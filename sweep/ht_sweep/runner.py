@@ -93,9 +93,9 @@ class OnDask:
 
 class CtrlC:
     """Ctrl-C for the length of a sweep: SIGINT raises KeyboardInterrupt as usual and also sets a
-    flag that the loop checks after every case, because a KeyboardInterrupt raised while
-    dask.distributed waits inside its own synchronisation can be swallowed there (seen once:
-    the sweep ran on to the end and exited 0). Only in the main thread (signals go there)."""
+    flag that the loop checks after every case, so that an interrupt is not lost where the
+    KeyboardInterrupt is (seen once: a SIGINT part-way and the sweep exited 0, the exception
+    lost somewhere in dask.distributed's waiting). Only in the main thread (signals go there)."""
 
     def __init__(self):
         self.pressed = threading.Event()
