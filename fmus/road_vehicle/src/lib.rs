@@ -90,9 +90,9 @@ impl Model for RoadVehicle {
         let Some(road) = self.road.as_mut() else {
             return Err(ModelError("the model is not initialized".into()));
         };
-        road.sample(&self.inputs)
+        self.outputs = road
+            .sample(&self.inputs)
             .map_err(ModelError::from_display)?;
-        self.outputs = road.outputs();
         Ok(())
     }
     /// Serialized as it is: its parts check themselves as they are decoded (the profile,

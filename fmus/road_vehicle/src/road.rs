@@ -319,9 +319,9 @@ impl Road {
         &self.profile
     }
 
-    /// A new input sample: the work over the distance since the last one, then the load here.
-    /// On an error the road is unchanged.
-    pub fn sample(&mut self, inputs: &RoadInputs) -> Result<(), RoadError> {
+    /// A new input sample: the work over the distance since the last one, then the load here;
+    /// returns the outputs (checked finite). On an error the road is unchanged.
+    pub fn sample(&mut self, inputs: &RoadInputs) -> Result<RoadOutputs, RoadError> {
         let new = sample(&self.params, &self.profile, inputs)?;
         let old = self.last;
         let ds = new.position - old.position;
@@ -331,10 +331,10 @@ impl Road {
             rolling: self.work.rolling + 0.5 * (old.rolling_force + new.rolling_force) * ds,
             aero: self.work.aero + 0.5 * (old.aero_force + new.aero_force) * ds,
         };
-        checked_outputs(p, &new, &work, inputs)?;
+        let outputs = checked_outputs(p, &new, &work, inputs)?;
         self.work = work;
         self.last = new;
-        Ok(())
+        Ok(outputs)
     }
 
     pub fn outputs(&self) -> RoadOutputs {
