@@ -401,25 +401,43 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
         })
     }
 
-    /// Reads `vrs` of the types `accepts` (`type_name` for messages) with `read`, handing
-    /// each value to `write(index, value)`.
+    /// Reads `vrs` of the types `accepts` (`type_name` for messages) with the bindings'
+    /// getter `bound`, handing each value to `write(index, value)`; the independent variable
+    /// is read with `independent` from the clock's time.
+    ///
+    /// `exact`: `bound` answers for variables of the accepted types only (the bindings'
+    /// getter of a type serves every bound variable of it), so a value it gives needs no
+    /// lookup in the table. The lookup is what a miss needs: to tell an unknown reference,
+    /// one of another type, the independent variable and a missing binding apart.
     pub fn get<T>(
         &mut self,
         call: S::Call,
         (accepts, type_name): (&[VarType], &str),
         vrs: &[u32],
-        read: impl Fn(&M, &VarDef, f64) -> Option<T>,
+        (exact, bound): (bool, impl Fn(&M, u32) -> Option<T>),
+        independent: impl Fn(f64) -> Option<T>,
         mut write: impl FnMut(usize, T),
     ) -> Status {
         if let Err(s) = self.before_get(call) {
             return s;
         }
         for (i, &vr) in vrs.iter().enumerate() {
+            if exact {
+                if let Some(x) = bound(&self.model, vr) {
+                    write(i, x);
+                    continue;
+                }
+            }
             let v = match self.variable(call, vr, accepts, type_name) {
                 Ok(v) => v,
                 Err(s) => return s,
             };
-            match read(&self.model, v, self.clock.time) {
+            let value = match v.causality {
+                Causality::Independent => independent(self.clock.time),
+                _ if exact => None,
+                _ => bound(&self.model, vr),
+            };
+            match value {
                 Some(x) => write(i, x),
                 None => {
                     let function = S::function(call);
@@ -440,11 +458,9 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
         vrs: &[u32],
         write: impl FnMut(usize, f64),
     ) -> Status {
-        let read = |m: &M, v: &VarDef, time: f64| match v.causality {
-            Causality::Independent => Some(time),
-            _ => m.get_real(v.vr),
-        };
-        self.get(call, (&[VarType::Real], "Real"), vrs, read, write)
+        let types: (&[VarType], &str) = (&[VarType::Real], "Real");
+        let bound = (true, |m: &M, vr| m.get_real(vr));
+        self.get(call, types, vrs, bound, Some, write)
     }
 
     /// Reads Integer (and, if `accepts` says so, Enumeration) variables.
@@ -455,7 +471,12 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
         vrs: &[u32],
         write: impl FnMut(usize, i32),
     ) -> Status {
-        self.get(call, types, vrs, |m, v, _| m.get_integer(v.vr), write)
+        // The bindings' integer getter serves Integer and Enumeration variables alike.
+        let exact = [VarType::Integer, VarType::Enumeration]
+            .iter()
+            .all(|t| types.0.contains(t));
+        let bound = (exact, |m: &M, vr| m.get_integer(vr));
+        self.get(call, types, vrs, bound, |_| None, write)
     }
 
     pub fn get_boolean(
@@ -465,7 +486,8 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
         write: impl FnMut(usize, bool),
     ) -> Status {
         let types: (&[VarType], &str) = (&[VarType::Boolean], "Boolean");
-        self.get(call, types, vrs, |m, v, _| m.get_boolean(v.vr), write)
+        let bound = (true, |m: &M, vr| m.get_boolean(vr));
+        self.get(call, types, vrs, bound, |_| None, write)
     }
 
     /// Reads String variables; `write` gets each value while it is borrowed from the model.

@@ -152,17 +152,26 @@ impl Logger {
     }
 
     /// Whether a message of this status and category would be sent.
+    #[inline]
     pub fn wants(&self, status: Status, category: Category) -> bool {
         self.sink.is_some()
             && (matches!(status, Status::Error | Status::Fatal)
                 || (self.logging_on && self.enabled & self.bit(category.name()) != 0))
     }
 
-    /// Sends a message if its category is enabled (errors always).
+    /// Sends a message if its category is enabled (errors always). The check is inlined
+    /// into every call site (each FMI call traces itself, mostly with logging off); the
+    /// formatting and the callback are not.
+    #[inline]
     pub fn log(&self, status: Status, category: Category, args: fmt::Arguments<'_>) {
-        if !self.wants(status, category) {
-            return;
+        if self.wants(status, category) {
+            self.send(status, category, args);
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn send(&self, status: Status, category: Category, args: fmt::Arguments<'_>) {
         if let Some(sink) = &self.sink {
             sink(status, category.name(), &fmt::format(args));
         }

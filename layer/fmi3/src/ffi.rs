@@ -916,7 +916,8 @@ pub unsafe fn get_absent<M: Model>(
                 Err(s) => return s,
             };
             inst.trace(format_args!("{}(vr={})", call.function(), List(vrs)));
-            inst.get::<()>(call, (&[], type_name), vrs, |_, _, _| None, |_, _| {})
+            let none = (false, |_: &M, _| None);
+            inst.get::<()>(call, (&[], type_name), vrs, none, |_| None, |_, _| {})
         })
     };
     // SAFETY: `c` per the FMI contract.

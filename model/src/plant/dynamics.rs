@@ -1,7 +1,7 @@
 //! State vector, vector field, RK4 and event location.
 
-use super::machine::loop_law;
-use super::{DriveCommand, Plant, PlantOutputs};
+use super::machine::{loop_law, sat_scaled, DriveCoefficients, LoopGains};
+use super::{DriveCommand, Gear, Plant, PlantOutputs, PlantParams};
 use crate::state_error::{ensure, Real, StateError};
 use nalgebra::{Matrix2, SVector, Vector2};
 use serde::{Deserialize, Serialize};
@@ -155,6 +155,62 @@ struct Sats {
     arm: f64,
 }
 
+/// The constants of the vector field: functions of the parameters only, computed with the
+/// plant (and for a deserialized one, from the parameters it carries; never serialized), so
+/// that an evaluation multiplies by reciprocals where the equations divide. The results
+/// differ from dividing at rounding level (docs/PERFORMANCE.md).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct Coefficients {
+    /// 1/ω_ε (s/rad), the scale of sat(ω).
+    inv_band: f64,
+    engine: DriveCoefficients,
+    motor: DriveCoefficients,
+    /// M⁻¹ of the free gear (wheel rolling, clutch free; M is symmetric): entries
+    /// (0,0), (0,1) = (1,0), (1,1) (1/(kg·m²)).
+    m_inv: [f64; 3],
+    /// Wheel stuck, clutch free: τ_c = stuck_q2·q2 + stuck_q5·q5 (the constraint torque).
+    stuck_q2: f64,
+    stuck_q5: f64,
+    /// 1/J2 (1/(kg·m²)).
+    inv_j2: f64,
+    /// Clutch locked, wheel rolling: 1/(J5 + k_ring²·J_v) (1/(kg·m²)).
+    inv_j_ring: f64,
+    /// Wheel stuck, clutch locked: 1/k_ring.
+    inv_k_ring: f64,
+}
+
+impl Coefficients {
+    pub(super) fn new(p: &PlantParams, g: &Gear, engine: &LoopGains, motor: &LoopGains) -> Self {
+        let (j2, j5, jv) = (p.engine.j, p.motor.j, p.vehicle.j);
+        let m = mass(p, g);
+        let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+        let stuck = g.k_sun * g.k_sun / j2 + g.k_ring * g.k_ring / j5;
+        Coefficients {
+            inv_band: 1.0 / p.friction_band,
+            engine: DriveCoefficients::new(&p.engine, engine),
+            motor: DriveCoefficients::new(&p.motor, motor),
+            m_inv: [m[(1, 1)] / det, -m[(0, 1)] / det, m[(0, 0)] / det],
+            stuck_q2: g.k_sun / j2 / stuck,
+            stuck_q5: g.k_ring / j5 / stuck,
+            inv_j2: 1.0 / j2,
+            inv_j_ring: 1.0 / (j5 + g.k_ring * g.k_ring * jv),
+            inv_k_ring: 1.0 / g.k_ring,
+        }
+    }
+}
+
+/// The mass matrix of the free gear: both shafts and the vehicle through the carrier.
+fn mass(p: &PlantParams, g: &Gear) -> Matrix2<f64> {
+    let jv = p.vehicle.j;
+    let c = g.k_sun * g.k_ring * jv;
+    Matrix2::new(
+        p.engine.j + g.k_sun * g.k_sun * jv,
+        c,
+        c,
+        p.motor.j + g.k_ring * g.k_ring * jv,
+    )
+}
+
 /// Vector field value plus the algebraic quantities it used.
 struct Eval {
     dx: State,
@@ -227,7 +283,7 @@ impl Plant {
     }
 
     fn sat(&self, omega: f64) -> f64 {
-        super::sat(omega, self.params.friction_band)
+        sat_scaled(omega * self.coef.inv_band)
     }
 
     /// The three sat(ω) of state `x` (a stuck carrier has sat = 0).
@@ -257,22 +313,11 @@ impl Plant {
         v.rolling_torque * sat_arm + v.viscous * w_arm + cmd.load_torque
     }
 
-    fn mass(&self) -> Matrix2<f64> {
-        let (g, jv) = (&self.gear, self.params.vehicle.j);
-        let c = g.k_sun * g.k_ring * jv;
-        Matrix2::new(
-            self.params.engine.j + g.k_sun * g.k_sun * jv,
-            c,
-            c,
-            self.params.motor.j + g.k_ring * g.k_ring * jv,
-        )
-    }
-
     /// M⁻¹·q by Cramer's rule: M is a 2×2 SPD matrix for validated parameters
-    /// (det ≥ J_e·J_m > 0), for which that is exact to rounding and a fraction of the cost
-    /// of a factorization at every evaluation of the vector field.
+    /// (det ≥ J_e·J_m > 0), for which that is exact to rounding. The mode changes' projections
+    /// use it; the vector field multiplies by [`Coefficients::m_inv`].
     fn solve_mass(&self, q: Vector2<f64>) -> Vector2<f64> {
-        let m = self.mass();
+        let m = mass(&self.params, &self.gear);
         let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
         Vector2::new(
             (m[(1, 1)] * q[0] - m[(0, 1)] * q[1]) / det,
@@ -295,20 +340,15 @@ impl Plant {
         cmd: &DriveCommand,
     ) -> (f64, f64, f64) {
         let (q2, q5) = self.shaft_torques(x, s);
-        let g = &self.gear;
-        let (j2, j5, jv) = (
-            self.params.engine.j,
-            self.params.motor.j,
-            self.params.vehicle.j,
-        );
+        let (g, c) = (&self.gear, &self.coef);
+        let jv = self.params.vehicle.j;
         match (stuck, locked) {
             // 0 DOF: the ring balances the carrier reaction.
-            (true, true) => (0.0, 0.0, q5 / g.k_ring),
+            (true, true) => (0.0, 0.0, q5 * c.inv_k_ring),
             // 1 DOF along ω5 = k_idle·ω2; τ_c is the constraint torque.
             (true, false) => {
-                let tau_c = (g.k_sun * q2 / j2 + g.k_ring * q5 / j5)
-                    / (g.k_sun * g.k_sun / j2 + g.k_ring * g.k_ring / j5);
-                let a2 = (q2 - g.k_sun * tau_c) / j2;
+                let tau_c = c.stuck_q2 * q2 + c.stuck_q5 * q5;
+                let a2 = (q2 - g.k_sun * tau_c) * c.inv_j2;
                 (a2, g.k_idle * a2, tau_c)
             }
             // 1 DOF: the ring drives the carrier alone.
@@ -318,13 +358,15 @@ impl Plant {
                 // rounding left a residue in ω2.
                 let sat_arm = if x[W2] == 0.0 { s.arm } else { self.sat(w_arm) };
                 let tl = self.road_load(w_arm, sat_arm, cmd);
-                let a5 = (q5 - g.k_ring * tl) / (j5 + g.k_ring * g.k_ring * jv);
+                let a5 = (q5 - g.k_ring * tl) * c.inv_j_ring;
                 (0.0, a5, jv * g.k_ring * a5 + tl)
             }
             (false, false) => {
                 let tl = self.road_load(g.omega_arm(x[W2], x[W5]), s.arm, cmd);
-                let a = self.solve_mass(Vector2::new(q2 - g.k_sun * tl, q5 - g.k_ring * tl));
-                (a[0], a[1], jv * (g.k_sun * a[0] + g.k_ring * a[1]) + tl)
+                let (r2, r5) = (q2 - g.k_sun * tl, q5 - g.k_ring * tl);
+                let [m00, m01, m11] = c.m_inv;
+                let (a2, a5) = (m00 * r2 + m01 * r5, m01 * r2 + m11 * r5);
+                (a2, a5, jv * (g.k_sun * a2 + g.k_ring * a5) + tl)
             }
         }
     }
@@ -355,16 +397,26 @@ impl Plant {
         let mut v2 = 0.0;
         let mut v5 = 0.0;
         if m.engine_on {
-            let (v, dz) = loop_law(e, &self.engine_gains, cmd.engine_speed_ref, w2, i2, x[Z2]);
+            let c = &self.coef.engine;
+            let (v, dz) = loop_law(
+                e,
+                &self.engine_gains,
+                c,
+                cmd.engine_speed_ref,
+                w2,
+                i2,
+                x[Z2],
+            );
             v2 = v;
             dx[Z2] = dz;
-            dx[I2] = (v - e.r * i2 - e.k * w2) / e.l;
+            dx[I2] = (v - e.r * i2 - e.k * w2) * c.inv_l;
         }
         if m.motor_on {
-            let (v, dz) = loop_law(mo, &self.motor_gains, cmd.motor_speed_ref, w5, i5, x[Z5]);
+            let c = &self.coef.motor;
+            let (v, dz) = loop_law(mo, &self.motor_gains, c, cmd.motor_speed_ref, w5, i5, x[Z5]);
             v5 = v;
             dx[Z5] = dz;
-            dx[I5] = (v - mo.r * i5 - mo.k * w5) / mo.l;
+            dx[I5] = (v - mo.r * i5 - mo.k * w5) * c.inv_l;
         }
         let s = self.sats(x, m.stuck);
         let (a2, a5, tau_c) = self.accel_with(x, &s, m.stuck, m.locked, cmd);
@@ -401,9 +453,9 @@ impl Plant {
         }
     }
 
-    /// One classic RK4 step of length `h` in fixed modes.
-    fn rk4(&self, x: &State, cmd: &DriveCommand, h: f64) -> State {
-        let m = &self.modes;
+    /// One classic RK4 step of length `h` from the plant's state in its modes.
+    fn rk4(&self, cmd: &DriveCommand, h: f64) -> State {
+        let (x, m) = (&self.x, &self.modes);
         let k1 = self.eval(x, m, cmd).dx;
         let k2 = self.eval(&(x + k1 * (0.5 * h)), m, cmd).dx;
         let k3 = self.eval(&(x + k2 * (0.5 * h)), m, cmd).dx;
@@ -659,7 +711,7 @@ impl Plant {
         let mut t = t;
         for _ in 0..MAX_EVENTS {
             let g0 = self.events(&self.x, cmd);
-            let x1 = self.rk4(&self.x, cmd, left);
+            let x1 = self.rk4(cmd, left);
             let g1 = self.events(&x1, cmd);
             if !fired(&g0, &g1) {
                 self.x = x1;
@@ -672,7 +724,7 @@ impl Plant {
             let (mut lo, mut hi, mut xh, mut gh) = (0.0, left, x1, g1);
             while hi - lo > tol {
                 let mid = 0.5 * (lo + hi);
-                let xm = self.rk4(&self.x, cmd, mid);
+                let xm = self.rk4(cmd, mid);
                 let gm = self.events(&xm, cmd);
                 if fired(&g0, &gm) {
                     (hi, xh, gh) = (mid, xm, gm);
@@ -692,7 +744,7 @@ impl Plant {
                 return;
             }
         }
-        self.x = self.rk4(&self.x, cmd, left);
+        self.x = self.rk4(cmd, left);
         let before = self.modes;
         self.finish(cmd);
         ModeChange::between(&before, &self.modes, t + left, report);
@@ -701,21 +753,22 @@ impl Plant {
     pub fn outputs_now(&self, cmd: &DriveCommand) -> PlantOutputs {
         let x = &self.x;
         let ev = self.eval(x, &self.modes, cmd);
+        let (v2, v5, tau_c) = (ev.v2, ev.v5, ev.tau_c);
         let (e, m) = (&self.params.engine, &self.params.motor);
         PlantOutputs {
             omega2: x[W2],
             omega5: x[W5],
             omega_arm: self.omega_arm_of(x, self.modes.stuck),
             theta_arm: x[TH],
-            v2: ev.v2,
-            v5: ev.v5,
+            v2,
+            v5,
             i2: x[I2],
             i5: x[I5],
             tau2: e.k * x[I2],
             tau5: m.k * x[I5],
-            wheel_torque: ev.tau_c,
-            engine_power: ev.v2 * x[I2],
-            battery_power: ev.v5 * x[I5],
+            wheel_torque: tau_c,
+            engine_power: v2 * x[I2],
+            battery_power: v5 * x[I5],
             engine_energy: x[E_ENG],
             battery_energy: x[E_BAT],
             stored_energy: self.kinetic(x, self.modes.stuck) + self.magnetic(x),

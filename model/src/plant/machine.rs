@@ -142,12 +142,32 @@ impl LoopGains {
     }
 }
 
+/// The divisions of one machine's loop law and armature equation, done once per plant
+/// (they depend on the parameters only): an evaluation of the vector field multiplies.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DriveCoefficients {
+    /// 1/L (1/H).
+    pub inv_l: f64,
+    /// k_aw/(R + k_c) (1/(s·Ω)): the anti-windup rate per volt of saturation.
+    pub anti_windup_per_volt: f64,
+}
+
+impl DriveCoefficients {
+    pub fn new(m: &MachineParams, g: &LoopGains) -> DriveCoefficients {
+        DriveCoefficients {
+            inv_l: 1.0 / m.l,
+            anti_windup_per_volt: g.kaw / (m.r + g.kc),
+        }
+    }
+}
+
 /// Drive output of an enabled loop: `(v, dz/dt)` — armature voltage (V,
 /// limited) and integrator rate (A/s) for reference `omega_ref`, speed
 /// `omega` (rad/s), current `i` (A), integrator `z` (A).
 pub fn loop_law(
     m: &MachineParams,
     g: &LoopGains,
+    c: &DriveCoefficients,
     omega_ref: f64,
     omega: f64,
     i: f64,
@@ -156,7 +176,7 @@ pub fn loop_law(
     let i_cmd = z - g.kp * omega;
     let v_unsat = m.k * omega + m.r * i_cmd + g.kc * (i_cmd - i);
     let v = v_unsat.clamp(-m.v_max, m.v_max);
-    let dz = g.ki * (omega_ref - omega) + g.kaw * (v - v_unsat) / (m.r + g.kc);
+    let dz = g.ki * (omega_ref - omega) + c.anti_windup_per_volt * (v - v_unsat);
     (v, dz)
 }
 
@@ -164,7 +184,11 @@ pub fn loop_law(
 /// Odd, continuous and smooth (so RK4 keeps its order and the friction power
 /// τ·sat(ω)·ω is ≥ 0); |sat| → 1 for |ω| ≫ ω_ε.
 pub fn sat(omega: f64, band: f64) -> f64 {
-    let x = omega / band;
+    sat_scaled(omega / band)
+}
+
+/// tanh(x) of x = ω/ω_ε: [`sat`] for a caller that has 1/ω_ε at hand.
+pub fn sat_scaled(x: f64) -> f64 {
     // In f64, tanh(x) rounds to exactly ±1 once 2·e^(−2|x|) is below half an ulp of 1 (from
     // |x| ≈ 19.06 on), and most steps run far outside the friction band: answering ±1 there
     // skips libm's tanh and gives the same bits (pinned by a test). NaN falls through to tanh.

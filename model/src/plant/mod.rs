@@ -43,12 +43,14 @@ mod vehicle;
 
 pub use error::PlantError;
 pub use gear::{Gear, GearParams};
-pub use machine::{loop_law, sat, LoopGains, MachineParams, SpeedLoopParams};
+pub use machine::{
+    loop_law, sat, sat_scaled, DriveCoefficients, LoopGains, MachineParams, SpeedLoopParams,
+};
 pub use vehicle::VehicleParams;
 
 use crate::state_error::{part, StateError};
+use dynamics::{Coefficients, Modes, State};
 pub use dynamics::{ModeChange, Report, ME_INDICATORS, ME_STATES, ME_STATE_NAMES};
-use dynamics::{Modes, State};
 use serde::{Deserialize, Serialize};
 
 /// Every plant parameter, with MODEL.md §6 defaults.
@@ -280,6 +282,7 @@ pub struct PlantOutputs {
 /// Complete plant state: continuous states, modes, loop memory, energies.
 /// `Clone + serde` for bit-exact FMU snapshots.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(from = "PlantDocument")]
 pub struct Plant {
     params: PlantParams,
     gear: Gear,
@@ -287,6 +290,36 @@ pub struct Plant {
     motor_gains: LoopGains,
     x: State,
     modes: Modes,
+    /// Derived from the fields above; not part of the state document.
+    #[serde(skip_serializing)]
+    coef: Coefficients,
+}
+
+/// A plant as a state document has it: [`Plant`] without what is derived from its
+/// parameters (checked by [`Plant::validate`] afterwards, like everything in it).
+#[derive(Deserialize)]
+struct PlantDocument {
+    params: PlantParams,
+    gear: Gear,
+    engine_gains: LoopGains,
+    motor_gains: LoopGains,
+    x: State,
+    modes: Modes,
+}
+
+impl From<PlantDocument> for Plant {
+    fn from(d: PlantDocument) -> Plant {
+        let coef = Coefficients::new(&d.params, &d.gear, &d.engine_gains, &d.motor_gains);
+        Plant {
+            params: d.params,
+            gear: d.gear,
+            engine_gains: d.engine_gains,
+            motor_gains: d.motor_gains,
+            x: d.x,
+            modes: d.modes,
+            coef,
+        }
+    }
 }
 
 impl Plant {
@@ -300,6 +333,7 @@ impl Plant {
             motor_gains,
             x: State::zeros(),
             modes: Modes::initial(),
+            coef: Coefficients::new(p, &gear, &engine_gains, &motor_gains),
         })
     }
 
