@@ -155,8 +155,12 @@ pub fn bindings(t: &Table, model_type: &str) -> Result<String> {
                 "    fn get_{lower}(&self, _vr: u32) -> {ret} {{\n        None\n    }}"
             );
         } else {
-            // Inlined into the layer's Get loop: a call per value was a third of GetReal.
-            let _ = writeln!(s, "    #[allow(clippy::useless_conversion)]\n    #[inline]");
+            // Inlined into the layer's Get loop (a call per value was a third of GetReal);
+            // `#[inline]` alone left the large match out of line.
+            let _ = writeln!(
+                s,
+                "    #[allow(clippy::useless_conversion)]\n    #[inline(always)]"
+            );
             let _ = writeln!(s, "    fn get_{lower}(&self, vr: u32) -> {ret} {{");
             let _ = writeln!(s, "        match vr {{");
             for v in &vars {

@@ -218,8 +218,8 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
 
     /// Checks `call` against the front-end's table.
     pub fn begin(&mut self, call: S::Call) -> Result<(), Status> {
-        let function = S::function(call);
         if self.state == S::FATAL {
+            let function = S::function(call);
             self.logger.status(
                 Status::Fatal,
                 format_args!("{function}: the instance is in state Fatal; no call is allowed"),
@@ -230,6 +230,7 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
         if allowed.contains(&self.state) {
             return Ok(());
         }
+        let function = S::function(call);
         let state = self.state.name();
         let interface = S::INTERFACE;
         if allowed.is_empty() {
@@ -416,11 +417,31 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
         vrs: &[u32],
         (exact, bound): (bool, impl Fn(&M, u32) -> Option<T>),
         independent: impl Fn(f64) -> Option<T>,
-        mut write: impl FnMut(usize, T),
+        write: impl FnMut(usize, T),
     ) -> Status {
         if let Err(s) = self.before_get(call) {
             return s;
         }
+        self.get_values(
+            call,
+            (accepts, type_name),
+            vrs,
+            (exact, bound),
+            independent,
+            write,
+        )
+    }
+
+    /// [`Self::get`] after the state check.
+    fn get_values<T>(
+        &mut self,
+        call: S::Call,
+        (accepts, type_name): (&[VarType], &str),
+        vrs: &[u32],
+        (exact, bound): (bool, impl Fn(&M, u32) -> Option<T>),
+        independent: impl Fn(f64) -> Option<T>,
+        mut write: impl FnMut(usize, T),
+    ) -> Status {
         for (i, &vr) in vrs.iter().enumerate() {
             if exact {
                 if let Some(x) = bound(&self.model, vr) {
@@ -451,16 +472,22 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
         Status::Ok
     }
 
-    /// Reads Real variables (the independent variable from the clock).
-    pub fn get_real(
-        &mut self,
-        call: S::Call,
-        vrs: &[u32],
-        write: impl FnMut(usize, f64),
-    ) -> Status {
+    /// Reads Real variables into `out` (as long as `vrs`; the independent variable from
+    /// the clock).
+    pub fn get_real(&mut self, call: S::Call, vrs: &[u32], out: &mut [f64]) -> Status {
+        if let Err(s) = self.before_get(call) {
+            return s;
+        }
+        // The bindings serve every bound Real variable, in one loop; the rest (the clock's
+        // time, or an error to report) from where they stopped.
+        let done = self.model.get_reals(vrs, out);
+        if done == vrs.len() {
+            return Status::Ok;
+        }
         let types: (&[VarType], &str) = (&[VarType::Real], "Real");
-        let bound = (true, |m: &M, vr| m.get_real(vr));
-        self.get(call, types, vrs, bound, Some, write)
+        let bound = (true, M::get_real);
+        let rest = &mut out[done..];
+        self.get_values(call, types, &vrs[done..], bound, Some, |i, x| rest[i] = x)
     }
 
     /// Reads Integer (and, if `accepts` says so, Enumeration) variables.
@@ -475,7 +502,7 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
         let exact = [VarType::Integer, VarType::Enumeration]
             .iter()
             .all(|t| types.0.contains(t));
-        let bound = (exact, |m: &M, vr| m.get_integer(vr));
+        let bound = (exact, M::get_integer);
         self.get(call, types, vrs, bound, |_| None, write)
     }
 
@@ -486,7 +513,7 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
         write: impl FnMut(usize, bool),
     ) -> Status {
         let types: (&[VarType], &str) = (&[VarType::Boolean], "Boolean");
-        let bound = (true, |m: &M, vr| m.get_boolean(vr));
+        let bound = (true, M::get_boolean);
         self.get(call, types, vrs, bound, |_| None, write)
     }
 

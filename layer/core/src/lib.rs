@@ -98,6 +98,20 @@ pub trait Bindings {
     /// The generated description (variables, token, identifier, categories).
     fn description() -> &'static Description;
     fn get_real(&self, vr: u32) -> Option<f64>;
+    /// [`Self::get_real`] of `vrs` into `out` (as long as `vrs`), in order, as far as the
+    /// bindings serve them; how many were read (the next one is no bound Real variable).
+    /// One loop around the generated match, which is inlined into it: a GetReal of many
+    /// values makes no call per value.
+    #[inline]
+    fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> usize {
+        for (i, (&vr, o)) in vrs.iter().zip(out.iter_mut()).enumerate() {
+            match self.get_real(vr) {
+                Some(x) => *o = x,
+                None => return i,
+            }
+        }
+        vrs.len().min(out.len())
+    }
     /// Integer and Enumeration variables.
     fn get_integer(&self, vr: u32) -> Option<i32>;
     fn get_boolean(&self, vr: u32) -> Option<bool>;

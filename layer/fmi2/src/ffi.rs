@@ -622,7 +622,7 @@ pub unsafe fn get_real<M: Model>(
                 Err(s) => return s,
             };
             inst.trace(format_args!("fmi2GetReal(vr={})", List(vrs)));
-            inst.get_real(C, vrs, |i, x| out[i] = x)
+            inst.get_real(C, vrs, out)
         })
     };
     // SAFETY: `c` per the FMI contract.

@@ -599,7 +599,7 @@ pub unsafe fn get_float64<M: Model>(
             // SAFETY: checked above: nvr = nValues writable elements.
             let out = unsafe { values_mut(value, nvr) };
             inst.trace(format_args!("fmi3GetFloat64(vr={})", List(vrs)));
-            inst.get_real(C, vrs, |i, x| out[i] = x)
+            inst.get_real(C, vrs, out)
         })
     };
     // SAFETY: `c` per the FMI contract.

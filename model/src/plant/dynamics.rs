@@ -5,6 +5,7 @@ use super::{DriveCommand, Gear, Plant, PlantOutputs, PlantParams};
 use crate::state_error::{ensure, Real, StateError};
 use nalgebra::{Matrix2, SVector, Vector2};
 use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
 use std::fmt;
 
 /// Number of continuous states.
@@ -212,6 +213,7 @@ fn mass(p: &PlantParams, g: &Gear) -> Matrix2<f64> {
 }
 
 /// Vector field value plus the algebraic quantities it used.
+#[derive(Clone, Copy)]
 struct Eval {
     dx: State,
     v2: f64,
@@ -220,6 +222,53 @@ struct Eval {
     tau_c: f64,
     /// Carrier acceleration (rad/s²).
     a_arm: f64,
+}
+
+/// The last evaluation of the vector field at the plant's own state: the outputs after a
+/// step and the next step's first RK4 stage evaluate the same state in the same modes, with
+/// the same command until the controller samples, so one evaluation serves both. The key is
+/// compared bit for bit, so a hit gives exactly what evaluating again would. A copy of the
+/// plant may carry it (a hit needs the same state anyway); it is not part of the state
+/// document or of equality.
+#[derive(Clone, Default)]
+pub(super) struct LastEval(RefCell<Option<Memo>>);
+
+/// An evaluation and what it was made at.
+#[derive(Clone)]
+struct Memo {
+    x: State,
+    modes: Modes,
+    cmd: DriveCommand,
+    eval: Eval,
+}
+
+impl Memo {
+    fn holds(&self, x: &State, m: &Modes, cmd: &DriveCommand) -> bool {
+        let reals = |c: &DriveCommand| [c.engine_speed_ref, c.motor_speed_ref, c.load_torque];
+        self.modes == *m
+            && same_bits(self.x.as_slice(), x.as_slice())
+            && same_bits(&reals(&self.cmd), &reals(cmd))
+            && (self.cmd.engine_enabled, self.cmd.motor_enabled)
+                == (cmd.engine_enabled, cmd.motor_enabled)
+    }
+}
+
+/// Equal to the bit (0.0 and −0.0 differ, as they may in what follows from them).
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(a, b)| a.to_bits() == b.to_bits())
+}
+
+impl PartialEq for LastEval {
+    /// A memo, not state: two plants are equal whatever they remember.
+    fn eq(&self, _: &LastEval) -> bool {
+        true
+    }
+}
+
+impl fmt::Debug for LastEval {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("LastEval")
+    }
 }
 
 /// Where a wheel reaching the stick band is asked whether static friction can hold it.
@@ -453,10 +502,32 @@ impl Plant {
         }
     }
 
+    /// What `f` reads of [`Self::eval`] at the plant's own state in its modes (see
+    /// [`LastEval`]). The memo's borrow cannot fail: nothing borrows it but this function,
+    /// and neither `eval` nor `f` (plain reads) calls back into it.
+    fn with_eval_here<R>(&self, cmd: &DriveCommand, f: impl FnOnce(&Eval) -> R) -> R {
+        let (x, m) = (&self.x, &self.modes);
+        let mut last = self.last_eval.0.borrow_mut();
+        let memo = last.get_or_insert_with(|| Memo {
+            x: *x,
+            modes: *m,
+            cmd: *cmd,
+            eval: self.eval(x, m, cmd),
+        });
+        if !memo.holds(x, m, cmd) {
+            // Field by field, so that the evaluation is written in place.
+            memo.eval = self.eval(x, m, cmd);
+            memo.x = *x;
+            memo.modes = *m;
+            memo.cmd = *cmd;
+        }
+        f(&memo.eval)
+    }
+
     /// One classic RK4 step of length `h` from the plant's state in its modes.
     fn rk4(&self, cmd: &DriveCommand, h: f64) -> State {
         let (x, m) = (&self.x, &self.modes);
-        let k1 = self.eval(x, m, cmd).dx;
+        let k1 = self.with_eval_here(cmd, |e| e.dx);
         let k2 = self.eval(&(x + k1 * (0.5 * h)), m, cmd).dx;
         let k3 = self.eval(&(x + k2 * (0.5 * h)), m, cmd).dx;
         let k4 = self.eval(&(x + k3 * h), m, cmd).dx;
@@ -752,8 +823,7 @@ impl Plant {
 
     pub fn outputs_now(&self, cmd: &DriveCommand) -> PlantOutputs {
         let x = &self.x;
-        let ev = self.eval(x, &self.modes, cmd);
-        let (v2, v5, tau_c) = (ev.v2, ev.v5, ev.tau_c);
+        let (v2, v5, tau_c) = self.with_eval_here(cmd, |e| (e.v2, e.v5, e.tau_c));
         let (e, m) = (&self.params.engine, &self.params.motor);
         PlantOutputs {
             omega2: x[W2],
@@ -854,10 +924,12 @@ impl Plant {
         n
     }
 
-    /// dx/dt at the current state in the current modes (the RK4's vector field).
+    /// dx/dt at the current state in the current modes (the RK4's vector field). Evaluated
+    /// once per state, command and modes (see [`LastEval`]): an importer reading the
+    /// derivatives one by one, and the outputs at the same state, pay for one evaluation.
     pub fn me_derivatives(&self, cmd: &DriveCommand) -> [f64; N] {
         let mut dx = [0.0; N];
-        dx.copy_from_slice(self.eval(&self.x, &self.modes, cmd).dx.as_slice());
+        self.with_eval_here(cmd, |e| dx.copy_from_slice(e.dx.as_slice()));
         dx
     }
 

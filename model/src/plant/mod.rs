@@ -49,7 +49,7 @@ pub use machine::{
 pub use vehicle::VehicleParams;
 
 use crate::state_error::{part, StateError};
-use dynamics::{Coefficients, Modes, State};
+use dynamics::{Coefficients, LastEval, Modes, State};
 pub use dynamics::{ModeChange, Report, ME_INDICATORS, ME_STATES, ME_STATE_NAMES};
 use serde::{Deserialize, Serialize};
 
@@ -293,6 +293,8 @@ pub struct Plant {
     /// Derived from the fields above; not part of the state document.
     #[serde(skip_serializing)]
     coef: Coefficients,
+    #[serde(skip_serializing)]
+    last_eval: LastEval,
 }
 
 /// A plant as a state document has it: [`Plant`] without what is derived from its
@@ -318,6 +320,7 @@ impl From<PlantDocument> for Plant {
             x: d.x,
             modes: d.modes,
             coef,
+            last_eval: LastEval::default(),
         }
     }
 }
@@ -334,6 +337,7 @@ impl Plant {
             x: State::zeros(),
             modes: Modes::initial(),
             coef: Coefficients::new(p, &gear, &engine_gains, &motor_gains),
+            last_eval: LastEval::default(),
         })
     }
 
