@@ -92,6 +92,12 @@ def table(criterion, work):
       f"FMI 2.0, one build, both archives' .so in one process, {ab3['rounds']} rounds A B A B "
       f"(`benches/step_ab.rs`) | FMI 3.0: {fmt_ns(ab3['a_ns'])} per step | FMI 2.0: {fmt_ns(ab3['b_ns'])} | "
       f"FMI 3.0 / FMI 2.0: {ab3['ratio']:.3f} (median of the rounds' ratios) | |")
+    ins_path = work / "instructions.json"
+    if ins_path.exists():
+        ins = json.loads(ins_path.read_text())
+        w(f"| 2 | instructions per step, fmi2DoStep + fmi2GetReal (callgrind, the drive of "
+          f"`benches/step_ab.rs`; independent of the machine's load) | {ins['new']:,.0f} | "
+          f"7abee4e: {ins['base']:,.0f} | ours / 7abee4e: {ins['new'] / ins['base']:.2f} | |")
     n_sc = len(traj["scenarios"])
     same = sum(not r["differing"] for r in traj["scenarios"].values())
     w(f"| 2 | trajectories against 7abee4e, every output at every communication point of the "
@@ -102,7 +108,12 @@ def table(criterion, work):
     w(f"| 3 | same drive through fmpy `simulate_fmu` | {fm_ours:.2f} s (real-time factor "
       f"{100 / fm_ours:.1f}) | trivial FMU, same interface: {fm_triv:.2f} s | "
       f"{fm_triv / fm_ours:.2f} | our FMU's share of fmpy's time: "
-      f"{max(0.0, fm_ours - fm_triv) / fm_ours:.0%} |")
+      f"{max(0.0, fm_ours - fm_triv) / fm_ours:.0%} from the wall times |")
+    if "share_in_calls" in fm:
+        c = fm["calls_median_s"]
+        w(f"| 3 | the same, time inside the FMI calls (timed call by call, median of 3 runs) | "
+          f"{c['ours']:.2f} s | trivial FMU: {c['trivial']:.2f} s | | our FMU's share of fmpy's "
+          f"time: {fm['share_in_calls']:.1%} ((ours − trivial) / the untimed wall time) |")
     w("")
     w("Scaling (100 s drive_cycle, native C ABI; time per run and per simulated second):")
     w("")

@@ -412,8 +412,13 @@ fn main() {
             r.step(&d);
         }
     }
+    // Fewer rounds under callgrind (scripts/bench.sh counts instructions per step with it).
+    let rounds = std::env::var("HT_AB_ROUNDS")
+        .ok()
+        .and_then(|r| r.parse().ok())
+        .unwrap_or(ROUNDS);
     let mut ns: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
-    for _ in 0..ROUNDS {
+    for _ in 0..rounds {
         for (i, r) in runs.iter_mut().enumerate() {
             let t = Instant::now();
             for _ in 0..STEPS_PER_ROUND {
@@ -429,9 +434,11 @@ fn main() {
     let (a, b, ratio) = (median(ns[0].clone()), median(ns[1].clone()), median(ratios));
     let json = format!(
         "{{\"a\": \"{}\", \"b\": \"{}\", \"a_ns\": {a:.1}, \"b_ns\": {b:.1}, \"ratio\": {ratio:.4}, \
-         \"rounds\": {ROUNDS}, \"steps_per_round\": {STEPS_PER_ROUND}, \"a_outputs\": {}, \"b_outputs\": {}}}",
+         \"rounds\": {rounds}, \"steps_per_round\": {STEPS_PER_ROUND}, \"steps_each\": {}, \
+         \"a_outputs\": {}, \"b_outputs\": {}}}",
         paths[0].display(),
         paths[1].display(),
+        (rounds + 1) * STEPS_PER_ROUND,
         fmus[0].outputs.len(),
         fmus[1].outputs.len()
     );

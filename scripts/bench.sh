@@ -92,6 +92,30 @@ step "Step A B A B: the FMI 3.0 front-end against the FMI 2.0 one (the same buil
 HT_AB_FMUS="$root/target/fmu/fmi3/HybridTransmission.fmu:$root/target/fmu/HybridTransmission.fmu" \
   HT_AB_OUT="$work/step_fmi3.json" cargo bench --quiet --bench step_ab
 
+step "Instructions per step (callgrind; independent of the machine's load): this build and $base_commit"
+# fmi2DoStep + fmi2GetReal only (--toggle-collect), each FMU alone (A = B), 2 rounds.
+ab_bin="$(cargo bench --no-run --bench step_ab --message-format=json 2>/dev/null \
+  | "$py" -c 'import json,sys; print([m["executable"] for m in map(json.loads, sys.stdin) if m.get("target", {}).get("name") == "step_ab" and m.get("executable")][-1])')"
+for which in new base; do
+  fmu="$root/target/fmu/HybridTransmission.fmu"; [ "$which" = base ] && fmu="$work/base.fmu"
+  HT_AB_FMUS="$fmu:$fmu" HT_AB_ROUNDS=2 HT_AB_OUT="$work/cg_$which.json" valgrind --tool=callgrind \
+    --toggle-collect=fmi2DoStep --toggle-collect=fmi2GetReal --callgrind-out-file="$work/cg_$which.out" \
+    "$ab_bin" > /dev/null 2> "$work/cg_$which.log"
+done
+"$py" - "$work" <<'PY'
+import json, re, sys
+from pathlib import Path
+work = Path(sys.argv[1])
+out = {}
+for which in ("new", "base"):
+    text = (work / f"cg_{which}.out").read_text()
+    total = int(re.search(r"^(?:summary|totals): (\d+)", text, re.M).group(1))
+    steps = 2 * json.loads((work / f"cg_{which}.json").read_text())["steps_each"]
+    out[which] = total / steps
+(work / "instructions.json").write_text(json.dumps(out))
+print(out)
+PY
+
 step "Trajectories against $base_commit on every scenario"
 "$py" bench/compare_trajectories.py target/fmu/HybridTransmission.fmu "$work/base.fmu" "$work/trajectories.json" \
   || echo "(trajectories differ beyond 1e-12 relative: see above)"

@@ -246,16 +246,20 @@ impl Memo {
     fn holds(&self, x: &State, m: &Modes, cmd: &DriveCommand) -> bool {
         let reals = |c: &DriveCommand| [c.engine_speed_ref, c.motor_speed_ref, c.load_torque];
         self.modes == *m
-            && same_bits(self.x.as_slice(), x.as_slice())
+            && same_bits(&self.x.data.0[0], &x.data.0[0])
             && same_bits(&reals(&self.cmd), &reals(cmd))
             && (self.cmd.engine_enabled, self.cmd.motor_enabled)
                 == (cmd.engine_enabled, cmd.motor_enabled)
     }
 }
 
-/// Equal to the bit (0.0 and −0.0 differ, as they may in what follows from them).
-fn same_bits(a: &[f64], b: &[f64]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).all(|(a, b)| a.to_bits() == b.to_bits())
+/// Equal to the bit (0.0 and −0.0 differ, as they may in what follows from them). Without
+/// an early exit: a hit compares every element anyway, and this way the compiler vectorizes.
+fn same_bits<const K: usize>(a: &[f64; K], b: &[f64; K]) -> bool {
+    a.iter()
+        .zip(b)
+        .fold(0, |d, (a, b)| d | (a.to_bits() ^ b.to_bits()))
+        == 0
 }
 
 impl PartialEq for LastEval {
@@ -380,6 +384,7 @@ impl Plant {
     }
 
     /// [`Self::accel`] with the sat(ω) of `x` already computed.
+    #[inline]
     fn accel_with(
         &self,
         x: &State,
