@@ -417,31 +417,11 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
         vrs: &[u32],
         (exact, bound): (bool, impl Fn(&M, u32) -> Option<T>),
         independent: impl Fn(f64) -> Option<T>,
-        write: impl FnMut(usize, T),
+        mut write: impl FnMut(usize, T),
     ) -> Status {
         if let Err(s) = self.before_get(call) {
             return s;
         }
-        self.get_values(
-            call,
-            (accepts, type_name),
-            vrs,
-            (exact, bound),
-            independent,
-            write,
-        )
-    }
-
-    /// [`Self::get`] after the state check.
-    fn get_values<T>(
-        &mut self,
-        call: S::Call,
-        (accepts, type_name): (&[VarType], &str),
-        vrs: &[u32],
-        (exact, bound): (bool, impl Fn(&M, u32) -> Option<T>),
-        independent: impl Fn(f64) -> Option<T>,
-        mut write: impl FnMut(usize, T),
-    ) -> Status {
         for (i, &vr) in vrs.iter().enumerate() {
             if exact {
                 if let Some(x) = bound(&self.model, vr) {
@@ -478,8 +458,9 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
         if let Err(s) = self.before_get(call) {
             return s;
         }
-        // The bindings serve every bound Real variable, in one loop; the rest (the clock's
-        // time, or an error to report) from where they stopped.
+        // The bindings serve every bound Real variable, in one loop; `get` the rest (the
+        // clock's time, or an error to report) from where they stopped. Its state check
+        // gives the same answer again (and Model Exchange the same outputs).
         let done = self.model.get_reals(vrs, out);
         if done == vrs.len() {
             return Status::Ok;
@@ -487,7 +468,7 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
         let types: (&[VarType], &str) = (&[VarType::Real], "Real");
         let bound = (true, M::get_real);
         let rest = &mut out[done..];
-        self.get_values(call, types, &vrs[done..], bound, Some, |i, x| rest[i] = x)
+        self.get(call, types, &vrs[done..], bound, Some, |i, x| rest[i] = x)
     }
 
     /// Reads Integer (and, if `accepts` says so, Enumeration) variables.

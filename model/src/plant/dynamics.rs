@@ -930,8 +930,9 @@ impl Plant {
     }
 
     /// dx/dt at the current state in the current modes (the RK4's vector field). Evaluated
-    /// once per state, command and modes (see [`LastEval`]): an importer reading the
-    /// derivatives one by one, and the outputs at the same state, pay for one evaluation.
+    /// once per state, command and modes (the plant remembers its last evaluation): an
+    /// importer reading the derivatives one by one, and the outputs at the same state, pay
+    /// for one evaluation.
     pub fn me_derivatives(&self, cmd: &DriveCommand) -> [f64; N] {
         let mut dx = [0.0; N];
         self.with_eval_here(cmd, |e| dx.copy_from_slice(e.dx.as_slice()));

@@ -439,7 +439,13 @@ impl Plant {
         ModeChange::between(&before, &self.modes, t, report);
         let h = self.params.solver_step;
         let ratio = dt / h;
-        let n = ratio.round();
+        // One step, the usual case, is the multiple below with n = 1 (within the tolerance
+        // `ratio` rounds to 1), found without `round`, a libm call on baseline x86-64.
+        let n = if (ratio - 1.0).abs() <= 1e-9 * ratio.max(1.0) {
+            1.0
+        } else {
+            ratio.round()
+        };
         if n >= 1.0 && (ratio - n).abs() <= 1e-9 * ratio.max(1.0) {
             // A multiple of the step: exactly n steps of `h`, so slicing on
             // the global grid gives bit-identical results.
