@@ -125,6 +125,21 @@ fn life_cycle_out_flags_and_time() {
         }
     );
     assert_eq!(f.get_f64(&[0]), (OK, vec![1.75]));
+    // The time among outputs: the bindings serve the outputs in one loop up to the time, the
+    // layer the time and the rest, each value in its place.
+    let (speed, torque) = (vr("engine_speed"), vr("wheel_torque"));
+    let (s, alone) = f.get_f64(&[speed, torque]);
+    assert_eq!(s, OK);
+    let (s, mixed) = f.get_f64(&[speed, 0, torque, 0, speed]);
+    assert_eq!(s, OK);
+    assert_eq!(mixed, vec![alone[0], 1.75, alone[1], 1.75, alone[0]]);
+    // An unknown reference after good ones is refused by its own value.
+    assert_eq!(f.get_f64(&[speed, 0, 9999]).0, ERROR);
+    f.log.expect(ERROR, &["fmi3GetFloat64", "9999"]);
+    assert_eq!(f.reset(), OK);
+    assert_eq!(f.enter_init(1.5, Some(2.0)), OK);
+    assert_eq!(f.exit_init(), OK);
+    assert_eq!(f.step(1.5, 0.25).0, OK);
     // A step past the stop time is refused; the time stays where it was.
     let (s, fl) = f.step(1.75, 0.5);
     assert_eq!(s, ERROR);

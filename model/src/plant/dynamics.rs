@@ -1077,6 +1077,76 @@ mod tests {
         );
     }
 
+    /// The remembered evaluation changes nothing: a plant that remembers steps and reports
+    /// exactly as one that must evaluate afresh, and along a drive through every mode, an
+    /// evaluation remembered for one command, state or mode is never taken for another
+    /// (each part of the key, changed alone, must give the fresh result).
+    #[test]
+    fn the_remembered_evaluation_is_the_evaluation() {
+        let mut p = Plant::new(&PlantParams::default()).expect("default parameters");
+        let h = p.params.solver_step;
+        let forget = |p: &Plant| Plant {
+            last_eval: LastEval::default(),
+            ..p.clone()
+        };
+        let mut fresh = forget(&p);
+        let bits = |dx: [f64; N]| dx.map(f64::to_bits);
+        let mut seen = (false, false);
+        for k in 0..6000 {
+            let t = k as f64 * h;
+            let cmd = match (k / 500) % 6 {
+                0 | 5 => drive(false, false, 0.0, 0.0),
+                1 => drive(true, false, 3.0, 0.0),
+                2 => drive(true, true, 3.0, 4.0),
+                3 => drive(false, true, 0.0, -2.0),
+                _ => drive(true, true, 0.0, 0.0),
+            };
+            // Remember the evaluation for `cmd` at this state, then ask for others.
+            let _ = p.outputs_now(&cmd);
+            let mut other_ref = cmd;
+            other_ref.motor_speed_ref = f64::from_bits(cmd.motor_speed_ref.to_bits() + 1);
+            let mut other_zero = cmd;
+            other_zero.load_torque = -0.0;
+            let mut other_drive = cmd;
+            other_drive.engine_enabled = !cmd.engine_enabled;
+            for c in [cmd, other_ref, other_zero, other_drive] {
+                let want = bits(forget(&p).me_derivatives(&c));
+                assert_eq!(bits(p.me_derivatives(&c)), want, "t = {t}, {c:?}");
+                let _ = p.outputs_now(&cmd);
+            }
+            for change in 0..4 {
+                let mut q = p.clone();
+                match change {
+                    0 => q.modes.stuck = !q.modes.stuck,
+                    1 => q.modes.locked = !q.modes.locked,
+                    2 => q.modes.motor_on = !q.modes.motor_on,
+                    _ => q.x[I5] = f64::from_bits(q.x[I5].to_bits() ^ 1),
+                }
+                let want = bits(forget(&q).me_derivatives(&cmd));
+                assert_eq!(
+                    bits(q.me_derivatives(&cmd)),
+                    want,
+                    "t = {t}, change {change}"
+                );
+            }
+            p.advance(&cmd, h);
+            fresh.advance(&cmd, h);
+            fresh = forget(&fresh);
+            assert!(
+                same_bits(&p.x.data.0[0], &fresh.x.data.0[0]) && p.modes == fresh.modes,
+                "state at t = {t}: {:?} against {:?}",
+                p.x,
+                fresh.x
+            );
+            seen = (seen.0 || p.modes.stuck, seen.1 || p.modes.locked);
+        }
+        assert_eq!(
+            seen,
+            (true, true),
+            "the drive met a stuck wheel and a locked clutch"
+        );
+    }
+
     /// The floor books what it drops as loss, to the last bit of the stored energy.
     #[test]
     fn the_floor_books_the_dropped_energy() {
