@@ -1147,6 +1147,126 @@ mod tests {
         );
     }
 
+    /// Multiplying by the precomputed reciprocals is the same dynamics as dividing: in every
+    /// mode, over states across the friction band and far outside it, the accelerations and
+    /// the carrier torque agree with the quotient form of the equations (the mass matrix
+    /// solved by LU) to rounding.
+    #[test]
+    fn the_reciprocals_agree_with_the_quotients() {
+        // Parameters that differ from each other, so that a coefficient built from the
+        // wrong one shows.
+        let mut params = PlantParams::default();
+        (params.engine.j, params.motor.j, params.vehicle.j) = (0.013, 0.021, 0.7);
+        (params.engine.b, params.motor.b) = (0.07, 0.11);
+        params.friction_band = 0.02;
+        params.vehicle.rolling_torque = 0.4;
+        (
+            params.engine.l,
+            params.motor.l,
+            params.engine.r,
+            params.motor.r,
+        ) = (0.4, 0.3, 1.3, 0.8);
+        let p = Plant::new(&params).expect("valid parameters");
+        let (g, e, m, v) = (
+            &p.gear,
+            &p.params.engine,
+            &p.params.motor,
+            &p.params.vehicle,
+        );
+        let cmd = DriveCommand {
+            load_torque: 3.0,
+            ..drive(true, true, 0.0, 0.0)
+        };
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = |scale: f64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            scale * ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5)
+        };
+        let mut worst: f64 = 0.0;
+        for k in 0..4000 {
+            let mut x = State::zeros();
+            let speed = if k % 2 == 0 { 0.2 } else { 200.0 };
+            (x[W2], x[W5], x[I2], x[I5]) = (next(speed), next(speed), next(40.0), next(40.0));
+            (x[Z2], x[Z5]) = (next(40.0), next(40.0));
+            // The drives: the loop law and the armature equation (the voltage saturates
+            // for part of the samples, so the anti-windup term acts).
+            let modes = Modes {
+                engine_on: true,
+                motor_on: true,
+                ..Modes::initial()
+            };
+            let dx = p.eval(&x, &modes, &drive(true, true, 2.0, -3.0)).dx;
+            for (mp, gains, (w, i, z, r), (di, dz)) in [
+                (
+                    e,
+                    &p.engine_gains,
+                    (x[W2], x[I2], x[Z2], 2.0),
+                    (dx[I2], dx[Z2]),
+                ),
+                (
+                    m,
+                    &p.motor_gains,
+                    (x[W5], x[I5], x[Z5], -3.0),
+                    (dx[I5], dx[Z5]),
+                ),
+            ] {
+                let i_cmd = z - gains.kp * w;
+                let v_unsat = mp.k * w + mp.r * i_cmd + gains.kc * (i_cmd - i);
+                let v = v_unsat.clamp(-mp.v_max, mp.v_max);
+                let want_dz = gains.ki * (r - w) + gains.kaw * (v - v_unsat) / (mp.r + gains.kc);
+                let want_di = (v - mp.r * i - mp.k * w) / mp.l;
+                let volts = v_unsat.abs() + mp.k * w.abs() + mp.r * i.abs();
+                worst = worst.max((di - want_di).abs() / (volts / mp.l));
+                worst = worst.max((dz - want_dz).abs() / (gains.ki * (r.abs() + w.abs()) + volts));
+            }
+            let sat = |w: f64| (w / p.params.friction_band).tanh();
+            let q2 = e.k * x[I2] - e.b * x[W2] - e.load * sat(x[W2]);
+            let q5 = m.k * x[I5] - m.b * x[W5] - m.load * sat(x[W5]);
+            for (stuck, locked) in [(false, false), (true, false), (false, true), (true, true)] {
+                let got = p.accel(&x, stuck, locked, &cmd);
+                let want = match (stuck, locked) {
+                    (true, true) => (0.0, 0.0, q5 / g.k_ring),
+                    (true, false) => {
+                        let tau = (g.k_sun * q2 / e.j + g.k_ring * q5 / m.j)
+                            / (g.k_sun * g.k_sun / e.j + g.k_ring * g.k_ring / m.j);
+                        let a2 = (q2 - g.k_sun * tau) / e.j;
+                        (a2, g.k_idle * a2, tau)
+                    }
+                    (false, true) => {
+                        let w = g.k_ring * x[W5];
+                        let tl = v.rolling_torque * sat(w) + v.viscous * w + cmd.load_torque;
+                        let a5 = (q5 - g.k_ring * tl) / (m.j + g.k_ring * g.k_ring * v.j);
+                        (0.0, a5, v.j * g.k_ring * a5 + tl)
+                    }
+                    (false, false) => {
+                        let w = g.omega_arm(x[W2], x[W5]);
+                        let tl = v.rolling_torque * sat(w) + v.viscous * w + cmd.load_torque;
+                        let r = Vector2::new(q2 - g.k_sun * tl, q5 - g.k_ring * tl);
+                        let a = mass(&p.params, g).lu().solve(&r).expect("M is SPD");
+                        (a[0], a[1], v.j * (g.k_sun * a[0] + g.k_ring * a[1]) + tl)
+                    }
+                };
+                // Relative to the torques that enter (an acceleration near 0 is a difference
+                // of large terms, and rounding is relative to those).
+                let torque = q2.abs() + q5.abs() + cmd.load_torque.abs();
+                let accel = torque / e.j.min(m.j);
+                for (a, b, scale) in [
+                    (got.0, want.0, accel),
+                    (got.1, want.1, accel),
+                    (got.2, want.2, torque),
+                ] {
+                    worst = worst.max((a - b).abs() / scale);
+                }
+            }
+        }
+        assert!(
+            worst < 1e-13,
+            "largest difference {worst:e} of the torques' scale"
+        );
+    }
+
     /// The floor books what it drops as loss, to the last bit of the stored energy.
     #[test]
     fn the_floor_books_the_dropped_energy() {
