@@ -116,10 +116,6 @@ impl HybridTransmission {
         self.system.as_ref()
     }
 
-    fn publish(&mut self, outputs: Outputs) {
-        self.outputs = outputs;
-    }
-
     /// The model, or the error of a Model Exchange call before it exists.
     fn built(&mut self) -> Result<&mut System, ModelError> {
         self.system
@@ -360,7 +356,7 @@ impl Model for HybridTransmission {
         let system =
             System::new(&self.params, &rule_base, start_time).map_err(ModelError::from_display)?;
         self.calculated = Calculated::of(system.gear());
-        self.publish(system.outputs());
+        self.outputs = system.outputs();
         self.system = Some(system);
         Ok(())
     }
@@ -370,11 +366,9 @@ impl Model for HybridTransmission {
             return Err(ModelError("the model is not initialized".into()));
         };
         let inputs = self.inputs;
-        match system.advance_to_outputs(t + h, &inputs, &mut |e| report_event(report, e)) {
-            Ok(outputs) => {
-                self.publish(outputs);
-                Ok(())
-            }
+        let events = &mut |e| report_event(report, e);
+        match system.advance_to_outputs(t + h, &inputs, events, &mut self.outputs) {
+            Ok(()) => Ok(()),
             Err(e) => {
                 // The model may be part-way and non-finite now. The FMU is in its error state,
                 // which never steps again, so the model is dropped: a serialized error state
@@ -431,7 +425,7 @@ impl Model for HybridTransmission {
         match system.me_event(t, &inputs, &mut |e| report_event(report, e)) {
             Ok(event) => {
                 let outputs = system.me_outputs(&inputs);
-                self.publish(outputs);
+                self.outputs = outputs;
                 Ok(EventUpdate {
                     states_changed: event.states_changed,
                     next_time: Some(event.next_sample),

@@ -389,16 +389,19 @@ impl System {
         self.advance(t_end, inputs, events).map(drop)
     }
 
-    /// [`Self::advance_to`], returning [`Self::outputs`] at `t_end` (computed once: the
-    /// plant's outputs are the dearest part of a step after the integration itself).
+    /// [`Self::advance_to`], writing [`Self::outputs`] at `t_end` into `out` (computed once:
+    /// the plant's outputs are the dearest part of a step after the integration itself;
+    /// written in place, not copied). On an error `out` is left as it was.
     pub fn advance_to_outputs(
         &mut self,
         t_end: f64,
         inputs: &Inputs,
         events: &mut dyn FnMut(ControllerEvent),
-    ) -> Result<Outputs, ModelError> {
+        out: &mut Outputs,
+    ) -> Result<(), ModelError> {
         let p = self.advance(t_end, inputs, events)?;
-        Ok(self.outputs_of(p))
+        *out = self.outputs_of(p);
+        Ok(())
     }
 
     fn advance(

@@ -56,9 +56,14 @@ fn run_cs(solver_step: f64) -> (Trajectory, Vec<(ModeChange, f64)>) {
     let mut changes = Vec::new();
     for k in 1..=(END / 0.01).round() as usize {
         let t0 = (k - 1) as f64 * 0.01;
-        let o = s
-            .advance_to_outputs(k as f64 * 0.01, &inputs_at(t0), &mut record(&mut changes))
-            .unwrap();
+        let mut o = Outputs::at_rest();
+        s.advance_to_outputs(
+            k as f64 * 0.01,
+            &inputs_at(t0),
+            &mut record(&mut changes),
+            &mut o,
+        )
+        .unwrap();
         out.push((k as f64 * 0.01, o));
     }
     (out, changes)
