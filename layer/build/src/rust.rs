@@ -169,6 +169,9 @@ pub fn bindings(t: &Table, model_type: &str) -> Result<String> {
                 let _ = writeln!(s, "            {} => Some({expr}),", v.vr);
             }
             let _ = writeln!(s, "            _ => None,\n        }}\n    }}");
+            if lower == "real" {
+                real_outputs_in_one_array(&mut s, &vars);
+            }
         }
         let setters: Vec<&&Variable> = vars.iter().filter(settable).collect();
         if setters.is_empty() {
@@ -211,4 +214,63 @@ pub fn bindings(t: &Table, model_type: &str) -> Result<String> {
     let _ = writeln!(s, "    }}");
     let _ = writeln!(s, "}}");
     Ok(s)
+}
+
+/// `get_reals` for the Real outputs that are plain fields: they are copied into one array,
+/// and a value reference that names one is read from it through a table of slots, with no
+/// branch per value (the match of `get_real` is a jump per value, which a GetReal of every
+/// output mispredicts). Other value references go through `get_real`. Nothing is written
+/// when fewer than two outputs are plain fields (the trait's loop serves).
+fn real_outputs_in_one_array(s: &mut String, vars: &[&Variable]) {
+    let plain = |f: &str| {
+        f.split('.').all(|part| {
+            let mut c = part.chars();
+            c.next()
+                .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+                && c.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        })
+    };
+    let outputs: Vec<(u32, &str)> = vars
+        .iter()
+        .filter(|v| v.is("output"))
+        .filter_map(|v| v.field.as_deref().filter(|f| plain(f)).map(|f| (v.vr, f)))
+        .collect();
+    if outputs.len() < 2 || outputs.len() >= usize::from(u16::MAX) {
+        return;
+    }
+    let max_vr = outputs.iter().map(|(vr, _)| *vr).max().unwrap_or(0);
+    let mut slot = vec![u16::MAX; max_vr as usize + 1];
+    for (i, (vr, _)) in outputs.iter().enumerate() {
+        slot[*vr as usize] = i as u16;
+    }
+    let slots: Vec<String> = slot.iter().map(u16::to_string).collect();
+    let fields: Vec<String> = outputs.iter().map(|(_, f)| format!("self.{f}")).collect();
+    let _ = writeln!(s, "    #[inline(always)]");
+    let _ = writeln!(
+        s,
+        "    fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> usize {{"
+    );
+    let _ = writeln!(
+        s,
+        "        const SLOT: [u16; {}] = [{}];",
+        slot.len(),
+        slots.join(", ")
+    );
+    let _ = writeln!(s, "        let outputs = [{}];", fields.join(", "));
+    let _ = writeln!(
+        s,
+        "        for (i, (&vr, o)) in vrs.iter().zip(out.iter_mut()).enumerate() {{"
+    );
+    let _ = writeln!(
+        s,
+        "            let slot = SLOT.get(vr as usize).map_or(usize::MAX, |&s| usize::from(s));"
+    );
+    let _ = writeln!(s, "            match outputs.get(slot) {{");
+    let _ = writeln!(s, "                Some(&x) => *o = x,");
+    let _ = writeln!(
+        s,
+        "                None => match self.get_real(vr) {{\n                    Some(x) => *o = x,\n                    None => return i,\n                }},"
+    );
+    let _ = writeln!(s, "            }}\n        }}");
+    let _ = writeln!(s, "        vrs.len().min(out.len())\n    }}");
 }
