@@ -160,10 +160,14 @@ struct Sats {
 /// plant (and for a deserialized one, from the parameters it carries; never serialized), so
 /// that an evaluation multiplies by reciprocals where the equations divide. The results
 /// differ from dividing at rounding level (docs/PERFORMANCE.md).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Coefficients {
     /// 1/ω_ε (s/rad), the scale of sat(ω).
     inv_band: f64,
+    /// The mass matrix of the free gear and its determinant (kg·m², (kg·m²)²), which the
+    /// mode changes' projections solve by Cramer's rule.
+    mass: Matrix2<f64>,
+    det: f64,
     engine: DriveCoefficients,
     motor: DriveCoefficients,
     /// M⁻¹ of the free gear (wheel rolling, clutch free; M is symmetric): entries
@@ -188,6 +192,8 @@ impl Coefficients {
         let stuck = g.k_sun * g.k_sun / j2 + g.k_ring * g.k_ring / j5;
         Coefficients {
             inv_band: 1.0 / p.friction_band,
+            mass: m,
+            det,
             engine: DriveCoefficients::new(&p.engine, engine),
             motor: DriveCoefficients::new(&p.motor, motor),
             m_inv: [m[(1, 1)] / det, -m[(0, 1)] / det, m[(0, 0)] / det],
@@ -370,8 +376,7 @@ impl Plant {
     /// (det ≥ J_e·J_m > 0), for which that is exact to rounding. The mode changes' projections
     /// use it; the vector field multiplies by [`Coefficients::m_inv`].
     fn solve_mass(&self, q: Vector2<f64>) -> Vector2<f64> {
-        let m = mass(&self.params, &self.gear);
-        let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+        let (m, det) = (&self.coef.mass, self.coef.det);
         Vector2::new(
             (m[(1, 1)] * q[0] - m[(0, 1)] * q[1]) / det,
             (m[(0, 0)] * q[1] - m[(1, 0)] * q[0]) / det,

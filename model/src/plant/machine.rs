@@ -144,7 +144,7 @@ impl LoopGains {
 
 /// The divisions of one machine's loop law and armature equation, done once per plant
 /// (they depend on the parameters only): an evaluation of the vector field multiplies.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DriveCoefficients {
     /// 1/L (1/H).
     pub inv_l: f64,
@@ -180,14 +180,10 @@ pub fn loop_law(
     (v, dz)
 }
 
-/// Smoothed sign used for every Coulomb-type torque: sat(ω) = tanh(ω/ω_ε).
+/// Smoothed sign used for every Coulomb-type torque: sat(ω) = tanh(ω/ω_ε), given
+/// x = ω/ω_ε (the plant multiplies by 1/ω_ε, computed once).
 /// Odd, continuous and smooth (so RK4 keeps its order and the friction power
 /// τ·sat(ω)·ω is ≥ 0); |sat| → 1 for |ω| ≫ ω_ε.
-pub fn sat(omega: f64, band: f64) -> f64 {
-    sat_scaled(omega / band)
-}
-
-/// tanh(x) of x = ω/ω_ε: [`sat`] for a caller that has 1/ω_ε at hand.
 pub fn sat_scaled(x: f64) -> f64 {
     // In f64, tanh(x) rounds to exactly ±1 once 2·e^(−2|x|) is below half an ulp of 1 (from
     // |x| ≈ 19.06 on), and most steps run far outside the friction band: answering ±1 there
@@ -230,18 +226,22 @@ mod tests {
             while u <= 40.0 {
                 for w in [u * band, f64::from_bits((u * band).to_bits() + 1)] {
                     let want = (w / band).tanh();
-                    assert_eq!(sat(w, band).to_bits(), want.to_bits(), "sat({w}, {band})");
+                    assert_eq!(
+                        sat_scaled(w / band).to_bits(),
+                        want.to_bits(),
+                        "sat({w}, {band})"
+                    );
                 }
                 u += 0.0137;
             }
         }
         for w in [0.0, -0.0, 1e-300, f64::INFINITY, f64::NEG_INFINITY] {
             assert_eq!(
-                sat(w, 0.5).to_bits(),
+                sat_scaled(w / 0.5).to_bits(),
                 (w / 0.5).tanh().to_bits(),
                 "sat({w})"
             );
         }
-        assert!(sat(f64::NAN, 0.5).is_nan());
+        assert!(sat_scaled(f64::NAN).is_nan());
     }
 }

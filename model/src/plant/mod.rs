@@ -44,7 +44,7 @@ mod vehicle;
 pub use error::PlantError;
 pub use gear::{Gear, GearParams};
 pub use machine::{
-    loop_law, sat, sat_scaled, DriveCoefficients, LoopGains, MachineParams, SpeedLoopParams,
+    loop_law, sat_scaled, DriveCoefficients, LoopGains, MachineParams, SpeedLoopParams,
 };
 pub use vehicle::VehicleParams;
 
@@ -439,14 +439,11 @@ impl Plant {
         ModeChange::between(&before, &self.modes, t, report);
         let h = self.params.solver_step;
         let ratio = dt / h;
-        // One step, the usual case, is the multiple below with n = 1 (within the tolerance
-        // `ratio` rounds to 1), found without `round`, a libm call on baseline x86-64.
-        let n = if (ratio - 1.0).abs() <= 1e-9 * ratio.max(1.0) {
-            1.0
-        } else {
-            ratio.round()
-        };
-        if n >= 1.0 && (ratio - n).abs() <= 1e-9 * ratio.max(1.0) {
+        let multiple_of = |n: f64| (ratio - n).abs() <= 1e-9 * ratio.max(1.0);
+        // One step, the usual case, is found without `round` (a libm call on baseline
+        // x86-64): within the tolerance, `ratio` rounds to 1.
+        let n = if multiple_of(1.0) { 1.0 } else { ratio.round() };
+        if n >= 1.0 && multiple_of(n) {
             // A multiple of the step: exactly n steps of `h`, so slicing on
             // the global grid gives bit-identical results.
             for k in 0..(n as u64) {
