@@ -413,15 +413,28 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
     pub fn get<T>(
         &mut self,
         call: S::Call,
+        types: (&[VarType], &str),
+        vrs: &[u32],
+        bound: (bool, impl Fn(&M, u32) -> Option<T>),
+        independent: impl Fn(f64) -> Option<T>,
+        write: impl FnMut(usize, T),
+    ) -> Status {
+        match self.before_get(call) {
+            Ok(()) => self.read(call, types, vrs, bound, independent, write),
+            Err(s) => s,
+        }
+    }
+
+    /// [`Self::get`] once the call has passed [`Self::before_get`].
+    fn read<T>(
+        &mut self,
+        call: S::Call,
         (accepts, type_name): (&[VarType], &str),
         vrs: &[u32],
         (exact, bound): (bool, impl Fn(&M, u32) -> Option<T>),
         independent: impl Fn(f64) -> Option<T>,
         mut write: impl FnMut(usize, T),
     ) -> Status {
-        if let Err(s) = self.before_get(call) {
-            return s;
-        }
         for (i, &vr) in vrs.iter().enumerate() {
             if exact {
                 if let Some(x) = bound(&self.model, vr) {
@@ -458,9 +471,8 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
         if let Err(s) = self.before_get(call) {
             return s;
         }
-        // The bindings serve every bound Real variable, in one loop; `get` the rest (the
-        // clock's time, or an error to report) from where they stopped. Its state check
-        // gives the same answer again (and Model Exchange the same outputs).
+        // The bindings serve every bound Real variable, in one loop; `read` the rest (the
+        // clock's time, or an error to report) from where they stopped.
         let done = self.model.get_reals(vrs, out);
         if done == vrs.len() {
             return Status::Ok;
@@ -468,7 +480,7 @@ impl<M: Model, S: StateMachine> Instance<M, S> {
         let types: (&[VarType], &str) = (&[VarType::Real], "Real");
         let bound = (true, M::get_real);
         let rest = &mut out[done..];
-        self.get(call, types, &vrs[done..], bound, Some, |i, x| rest[i] = x)
+        self.read(call, types, &vrs[done..], bound, Some, |i, x| rest[i] = x)
     }
 
     /// Reads Integer (and, if `accepts` says so, Enumeration) variables.
